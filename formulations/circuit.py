@@ -1,0 +1,290 @@
+"""State equations of a lumped R, L, C circuit driven by one voltage source.
+
+The closed-loop suspension is written as one such circuit by the mobility
+analogy (velocity = voltage, force = current; mass and inerter = capacitor,
+spring = inductor, damper = resistor). The state equations follow from a
+*normal tree* (source, then capacitors, resistors, inductors): the states are the
+tree-capacitor voltages and the link-inductor currents, and
+
+    E x' = (J - R) x + B v_source,
+
+with E symmetric positive definite (capacitance and inductance matrices, which
+absorb capacitor loops and inductor cut-sets), J skew and R positive semidefinite.
+No polynomial coefficients are ever formed: every matrix entry is a sum of element
+values, which keeps the realisation accurate over many decades of element values.
+
+Inductor-only loops and capacitor-only cut-sets conserve a linear combination of
+the state (a loop flux or a node charge). These modes are uncontrollable from the
+source but make the Lyapunov equation singular; :meth:`Circuit.conserved` returns
+the exact integer vectors that describe them so that callers can deflate them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+PRIORITY = {"V": 0, "C": 1, "R": 2, "L": 3}
+
+
+@dataclass(frozen=True)
+class Branch:
+    """A circuit branch; ``value`` is capacitance, resistance or inductance (unused for V)."""
+
+    name: str
+    kind: str
+    node_p: str
+    node_n: str
+
+
+class CircuitError(ValueError):
+    """The circuit cannot be put in state form (e.g. the source drives a capacitor loop)."""
+
+
+class Circuit:
+    """Topology of a circuit and the structural matrices of its normal tree.
+
+    Parameters
+    ----------
+    branches : sequence of Branch
+        Exactly one branch of kind ``"V"``; among branches of equal kind, earlier
+        ones are preferred for the tree.
+    """
+
+    def __init__(self, branches):
+        self.branches = tuple(branches)
+        if [b.kind for b in self.branches].count("V") != 1:
+            raise CircuitError("the circuit needs exactly one voltage source")
+        order = sorted(range(len(self.branches)), key=lambda i: PRIORITY[self.branches[i].kind])
+        parent: dict[str, str] = {}
+
+        def root(node):
+            while parent.setdefault(node, node) != node:
+                parent[node] = parent[parent[node]]
+                node = parent[node]
+            return node
+
+        tree, links = [], []
+        for i in order:
+            b = self.branches[i]
+            rp, rn = root(b.node_p), root(b.node_n)
+            if rp == rn:
+                links.append(i)
+            else:
+                parent[rp] = rn
+                tree.append(i)
+        self.tree, self.links = tree, links
+        self._build_loop_matrix()
+        self._check_source()
+
+    # -- structure -------------------------------------------------------------------------
+    def _build_loop_matrix(self):
+        adjacency: dict[str, list[tuple[str, int, int]]] = {}
+        for t in self.tree:
+            b = self.branches[t]
+            adjacency.setdefault(b.node_n, []).append((b.node_p, t, +1))
+            adjacency.setdefault(b.node_p, []).append((b.node_n, t, -1))
+        col = {t: j for j, t in enumerate(self.tree)}
+        F = np.zeros((len(self.links), len(self.tree)), dtype=int)
+        for row, link in enumerate(self.links):
+            b = self.branches[link]
+            # v_link = phi_p - phi_n = sum of tree-branch voltages along the tree path n -> p
+            path = self._tree_path(adjacency, b.node_n, b.node_p)
+            for t, sign in path:
+                F[row, col[t]] += sign
+        self.F = F
+        kinds_t = [self.branches[t].kind for t in self.tree]
+        kinds_l = [self.branches[l].kind for l in self.links]
+        self.tree_idx = {k: [j for j, kk in enumerate(kinds_t) if kk == k] for k in PRIORITY}
+        self.link_idx = {k: [j for j, kk in enumerate(kinds_l) if kk == k] for k in PRIORITY}
+
+    @staticmethod
+    def _tree_path(adjacency, start, goal):
+        stack, came = [start], {start: None}
+        while stack:
+            node = stack.pop()
+            if node == goal:
+                break
+            for nxt, t, sign in adjacency.get(node, ()):
+                if nxt not in came:
+                    came[nxt] = (node, t, sign)
+                    stack.append(nxt)
+        if goal not in came:
+            raise CircuitError(f"nodes {start!r} and {goal!r} are not connected")
+        path, node = [], goal
+        while came[node] is not None:
+            prev, t, sign = came[node]
+            path.append((t, sign))
+            node = prev
+        return path
+
+    def block(self, link_kind: str, tree_kind: str) -> np.ndarray:
+        return self.F[np.ix_(self.link_idx[link_kind], self.tree_idx[tree_kind])]
+
+    def _check_source(self):
+        for kind in ("C", "R"):
+            if np.any(self.block(kind, "V")):
+                raise CircuitError("the voltage source must reach capacitors and resistors only through an inductor")
+        if self.link_idx["V"]:
+            raise CircuitError("the voltage source is short-circuited by other sources")
+
+    @property
+    def state_names(self) -> list[str]:
+        caps = [self.branches[self.tree[j]].name for j in self.tree_idx["C"]]
+        inds = [self.branches[self.links[j]].name for j in self.link_idx["L"]]
+        return [f"v[{n}]" for n in caps] + [f"i[{n}]" for n in inds]
+
+    @property
+    def n_cap_states(self) -> int:
+        return len(self.tree_idx["C"])
+
+    def conserved(self) -> np.ndarray:
+        """Integer vectors psi (columns) with psi^T (J - R) = 0 and psi^T B = 0.
+
+        They are the inductor-only loops and capacitor-only cut-sets; psi^T E x is
+        constant along every trajectory.
+        """
+        import sympy as sp
+
+        ncap, nind = self.n_cap_states, len(self.link_idx["L"])
+        columns = []
+        # inductor loops: combinations of link-inductor rows free of V, C_T and R_T entries
+        lv = np.hstack([self.block("L", "V"), self.block("L", "C"), self.block("L", "R")])
+        if nind and lv.size:
+            for vec in sp.Matrix(lv.T.tolist()).nullspace():
+                columns.append(np.concatenate([np.zeros(ncap), _integer(vec)]))
+        elif nind:
+            for k in range(nind):
+                columns.append(np.eye(ncap + nind)[ncap + k])
+        # capacitor cut-sets: tree-capacitor combinations crossed by no R or L link
+        rc = np.vstack([self.block("R", "C"), self.block("L", "C")])
+        if ncap and rc.size:
+            for vec in sp.Matrix(rc.tolist()).nullspace():
+                columns.append(np.concatenate([_integer(vec), np.zeros(nind)]))
+        elif ncap:
+            for k in range(ncap):
+                columns.append(np.eye(ncap + nind)[k])
+        n = ncap + nind
+        return np.array(columns, dtype=float).T if columns else np.zeros((n, 0))
+
+    # -- numbers ---------------------------------------------------------------------------
+    def assemble(self, values, ops):
+        """Return ``E, A, B`` of ``E x' = A x + B v_source``.
+
+        ``values`` maps branch names to capacitance, resistance or inductance;
+        ``ops`` is :data:`NUMPY` or a CasADi backend, so the same code gives floats
+        or a differentiable graph.
+        """
+        def vec(idx, kind_list, transform=None):
+            out = []
+            for j in idx:
+                v = values[self.branches[kind_list[j]].name]
+                out.append(transform(v) if transform else v)
+            return out
+
+        c_tree = vec(self.tree_idx["C"], self.tree)
+        c_link = vec(self.link_idx["C"], self.links)
+        g_tree = vec(self.tree_idx["R"], self.tree, lambda r: 1 / r)
+        g_link = vec(self.link_idx["R"], self.links, lambda r: 1 / r)
+        l_tree = vec(self.tree_idx["L"], self.tree)
+        l_link = vec(self.link_idx["L"], self.links)
+
+        F_cc, F_rc, F_rr = self.block("C", "C"), self.block("R", "C"), self.block("R", "R")
+        F_lc, F_lr, F_ll, F_lv = self.block("L", "C"), self.block("L", "R"), self.block("L", "L"), self.block("L", "V")
+
+        E_c = ops.diag(c_tree) + ops.congruence(F_cc, c_link)
+        E_l = ops.diag(l_link) + ops.congruence(F_ll.T, l_tree)
+        ncap, nind = len(c_tree), len(l_link)
+
+        # resistive part: solve the tree-resistor voltages, then eliminate them
+        G_l = ops.diag(g_link)
+        R_cc = ops.congruence(F_rc, g_link)
+        if g_tree:
+            M = ops.diag(g_tree) + ops.congruence(F_rr, g_link)
+            K = ops.mm(ops.mm(F_rr.T, G_l), F_rc)            # (nRT x nCT)
+            rhs = ops.hcat([K, F_lr.T]) if nind else K       # M v_RT = -rhs [v_CT; i_L]
+            S = ops.solve(M, rhs)
+            Kc, Kl = S[:, :ncap], S[:, ncap:]
+            R_cc = R_cc - ops.mm(K.T, Kc)
+            A_cl = -F_lc.T + ops.mm(K.T, Kl) if nind else None
+            A_lc = F_lc - ops.mm(F_lr, Kc) if nind else None
+            A_ll = -ops.mm(F_lr, Kl) if nind else None
+        else:
+            A_cl, A_lc, A_ll = -F_lc.T, F_lc, ops.zeros(nind, nind)
+        if nind:
+            E = ops.blockdiag(E_c, E_l)
+            A = ops.vcat([ops.hcat([-R_cc, A_cl]), ops.hcat([A_lc, A_ll])])
+            B = ops.vcat([ops.zeros(ncap, 1), ops.const(F_lv.reshape(nind, 1))])
+        else:
+            E, A, B = E_c, -R_cc, ops.zeros(ncap, 1)
+        return E, A, B
+
+    def current_functional(self, name: str) -> np.ndarray:
+        """Row vector c with i_branch = c x, for an inductor branch."""
+        i = [b.name for b in self.branches].index(name)
+        b = self.branches[i]
+        if b.kind != "L":
+            raise CircuitError(f"{name} is not an inductor")
+        ncap, nind = self.n_cap_states, len(self.link_idx["L"])
+        row = np.zeros(ncap + nind)
+        if i in self.links:
+            row[ncap + self.link_idx["L"].index(self.links.index(i))] = 1.0
+        else:
+            t = self.tree.index(i)
+            # i_tree = -F^T i_link restricted to inductor links
+            row[ncap:] = -self.F[self.link_idx["L"], t]
+        return row
+
+    def cap_voltage_index(self, name: str) -> int:
+        i = [b.name for b in self.branches].index(name)
+        if i not in self.tree or self.branches[i].kind != "C":
+            raise CircuitError(f"{name} is not a tree capacitor")
+        return self.tree_idx["C"].index(self.tree.index(i))
+
+
+def _integer(vec) -> np.ndarray:
+    import sympy as sp
+
+    den = sp.ilcm(*[sp.fraction(sp.nsimplify(x))[1] for x in vec])
+    return np.array([int(x * den) for x in vec], dtype=float)
+
+
+class _NumpyOps:
+    """Dense numpy backend for :meth:`Circuit.assemble`."""
+
+    @staticmethod
+    def diag(v):
+        return np.diag(np.asarray(v, dtype=float)) if len(v) else np.zeros((0, 0))
+
+    @staticmethod
+    def congruence(F, v):
+        """F^T diag(v) F."""
+        F = np.asarray(F, dtype=float)
+        return (F.T * np.asarray(v, dtype=float)) @ F if len(v) else np.zeros((F.shape[1], F.shape[1]))
+
+    mm = staticmethod(lambda a, b: np.asarray(a, dtype=float) @ np.asarray(b, dtype=float))
+    solve = staticmethod(np.linalg.solve)
+    hcat = staticmethod(lambda xs: np.hstack([np.asarray(x, dtype=float) for x in xs]))
+    vcat = staticmethod(lambda xs: np.vstack([np.asarray(x, dtype=float) for x in xs]))
+    zeros = staticmethod(lambda r, c: np.zeros((r, c)))
+    const = staticmethod(lambda a: np.asarray(a, dtype=float))
+
+    sqrt = staticmethod(np.sqrt)
+    diag_of = staticmethod(np.diag)
+    outer = staticmethod(np.outer)
+    div = staticmethod(lambda a, b: np.asarray(a) / np.asarray(b))
+    col = staticmethod(lambda v: np.asarray(v).reshape(-1, 1))
+    tr = staticmethod(lambda a: np.asarray(a).T)
+    row = staticmethod(lambda a, i: np.asarray(a)[i:i + 1, :])
+    elem = staticmethod(lambda a, i: float(np.asarray(a)[i, 0]))
+    mul_row = staticmethod(lambda a, b: np.asarray(a) * np.asarray(b))
+
+    @staticmethod
+    def blockdiag(a, b):
+        out = np.zeros((a.shape[0] + b.shape[0],) * 2)
+        out[: a.shape[0], : a.shape[0]] = a
+        out[a.shape[0]:, a.shape[0]:] = b
+        return out
+
+
+NUMPY = _NumpyOps()

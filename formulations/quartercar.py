@@ -1,0 +1,143 @@
+"""The closed loop of Eq. (5)-(7): quarter car, linear motor, external network, road.
+
+The whole loop is written as one circuit by the mobility analogy (node voltage =
+absolute velocity, branch current = force):
+
+* masses m_s, m_us, m_ur are capacitors to the inertial ground ``g``;
+* springs k_s (body-stator), k_m - k_z (stator-rotor) and K_t (rotor-road) are inductors 1/k;
+* the road velocity z_r' is the voltage source between ``g`` and the road node ``r``;
+* an electrical element across the motor becomes, through F = k_t k_e Y(s) v_rel,
+  a mechanical element between body (terminal ``a``) and stator (terminal ``b``):
+  R -> damper k_t k_e / R, L -> spring k_t k_e / L, C -> inerter k_t k_e C;
+* the conventional suspension Z0 is a damper c_pas between body and stator.
+
+Outputs: BA = z_s'' (rate of the m_s capacitor voltage), SWS = z_s - z_us = F_ks / k_s
+and DTL = K_t (z_ur - z_r) (the tyre inductor current).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from .circuit import NUMPY, Branch, Circuit
+from .netlist import Netlist, NetlistError
+from .vehicle import Vehicle
+
+OUTPUTS = ("BA", "SWS", "DTL")
+#: Rate (1/s) given to deflated conserved modes; any positive value gives the same RMS.
+DEFLATION_RATE = 1.0
+
+_MECHANICAL = (
+    Branch("road", "V", "r", "g"),
+    Branch("m_s", "C", "s", "g"),
+    Branch("m_us", "C", "us", "g"),
+    Branch("m_ur", "C", "ur", "g"),
+    Branch("k_s", "L", "s", "us"),
+    Branch("k_m", "L", "us", "ur"),
+    Branch("K_t", "L", "ur", "r"),
+)
+
+
+def _node(name: str) -> str:
+    return {"a": "s", "b": "us"}.get(name, f"n.{name}")
+
+
+@dataclass(frozen=True)
+class QuarterCar:
+    """Closed-loop topology for one suspension: a netlist, or ``None`` for the damper Z0.
+
+    Examples
+    --------
+    >>> QuarterCar(None).parameter_names
+    ('c',)
+    """
+
+    network: Netlist | None
+
+    @cached_property
+    def circuit(self) -> Circuit:
+        branches = list(_MECHANICAL)
+        if self.network is None:
+            branches.append(Branch("c", "R", "s", "us"))
+        else:
+            for e in self.network.elements:
+                branches.append(Branch(f"net.{e.name}", e.kind, _node(e.node_p), _node(e.node_n)))
+        return Circuit(branches)
+
+    @property
+    def parameter_names(self) -> tuple[str, ...]:
+        return ("c",) if self.network is None else self.network.names
+
+    @cached_property
+    def conserved(self) -> np.ndarray:
+        return self.circuit.conserved()
+
+    def branch_values(self, vehicle: Vehicle, params: dict, ops=NUMPY) -> dict:
+        """Analog branch values (capacitance, resistance, inductance) of the loop."""
+        kk = vehicle.motor_constant
+        out = {
+            "m_s": vehicle.sprung_mass_kg, "m_us": vehicle.stator_mass_kg, "m_ur": vehicle.rotor_tyre_mass_kg,
+            "k_s": 1 / vehicle.spring_N_per_m, "k_m": 1 / vehicle.stator_rotor_stiffness_N_per_m,
+            "K_t": 1 / vehicle.tyre_stiffness_N_per_m,
+        }
+        if self.network is None:
+            out["c"] = 1 / params["c"]
+        else:
+            for e in self.network.elements:
+                v = params[e.name]
+                out[f"net.{e.name}"] = {"R": v / kk, "L": v / kk, "C": v * kk}[e.kind]
+        return out
+
+    def state_space(self, vehicle: Vehicle, params: dict, decay_per_s, gain, ops=NUMPY):
+        """``(A, B, C)`` from the road white noise w to (BA, SWS, DTL).
+
+        States are the circuit states scaled by sqrt(diag E) (energy-like
+        coordinates) followed by z_r. Conserved modes are deflated to the rate
+        :data:`DEFLATION_RATE`; they are uncontrollable, so the outputs are unchanged.
+        """
+        circ = self.circuit
+        E, A0, B0 = circ.assemble(self.branch_values(vehicle, params, ops), ops)
+        n = circ.n_cap_states + len(circ.link_idx["L"])
+        root_d = ops.sqrt(ops.diag_of(E))
+        scale = ops.outer(root_d, root_d)
+        E_hat = ops.div(E, scale)
+        A_z = ops.solve(E_hat, ops.div(A0, scale))
+        b_z = ops.solve(E_hat, ops.div(B0, ops.col(root_d)))
+        A_def = A_z
+        psi = self.conserved
+        if psi.shape[1]:
+            phi = ops.div(ops.mm(E, ops.const(psi)), ops.col(root_d))
+            gram = ops.mm(ops.tr(phi), phi)
+            A_def = A_z - DEFLATION_RATE * ops.mm(phi, ops.solve(gram, ops.tr(phi)))
+        # full state [z; z_r]: v_source = -a z_r + g w
+        A = ops.vcat([ops.hcat([A_def, -decay_per_s * b_z]),
+                      ops.hcat([ops.zeros(1, n), ops.const(np.array([[-1.0]])) * decay_per_s])])
+        B = ops.vcat([gain * b_z, ops.const(np.array([[1.0]])) * gain])
+        inv_root = ops.div(ops.const(np.ones((n, 1))), ops.col(root_d))
+        k_s = vehicle.spring_N_per_m
+        ms = circ.cap_voltage_index("m_s")
+        ba = ops.hcat([ops.row(A_z, ms), ops.zeros(1, 1) - decay_per_s * ops.row(b_z, ms)]) * ops.elem(inv_root, ms)
+        sws_x = circ.current_functional("k_s") / k_s
+        dtl_x = circ.current_functional("K_t")
+        sws = ops.hcat([ops.mul_row(ops.const(sws_x.reshape(1, n)), ops.tr(inv_root)), ops.zeros(1, 1)])
+        dtl = ops.hcat([ops.mul_row(ops.const(dtl_x.reshape(1, n)), ops.tr(inv_root)), ops.zeros(1, 1)])
+        C = ops.vcat([ba, sws, dtl])
+        return A, B, C
+
+
+def make_quarter_car(network: "Netlist | str | None") -> QuarterCar:
+    if isinstance(network, str):
+        network = Netlist.parse(network)
+    return QuarterCar(network)
+
+
+def check_params(model: QuarterCar, params: dict) -> dict:
+    """Validated float parameters for the model, or :class:`NetlistError`."""
+    if model.network is not None:
+        return model.network.check_values(params)
+    return Netlist.parse("a-b:R").check_values({"R": params.get("c")}) and {"c": float(params["c"])}
+
+
+__all__ = ["QuarterCar", "OUTPUTS", "make_quarter_car", "check_params", "NetlistError"]

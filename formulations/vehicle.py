@@ -1,0 +1,72 @@
+"""Quarter-car parameters of the HMDV, Table 1 of the paper."""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Table 1 of the paper, in SI units.
+
+    Attributes
+    ----------
+    sprung_mass_kg, stator_mass_kg, rotor_tyre_mass_kg : float
+        m_s, m_us (hub-motor stator and shaft) and m_ur (rotor and tyre).
+    spring_N_per_m : float
+        Suspension spring k_s between sprung mass and stator.
+    motor_stiffness_N_per_m : float
+        Equivalent motor bearing stiffness k_m between stator and rotor.
+    tyre_stiffness_N_per_m : float
+        Tyre stiffness K_t between rotor and road.
+    thrust_N_per_A, emf_V_s_per_m : float
+        Linear-motor constants k_t and k_e; only the product ``motor_constant``
+        enters the model (F_EM = k_t k_e Y(s) (v_s - v_us), Eq. 7).
+    magnetic_stiffness_N_per_m : float
+        Linearised unbalanced magnetic pull F_z = k_z (z_us - z_ur) between stator
+        and rotor (Eq. 4 linearised about the centred rotor). It acts as a
+        *negative* stiffness, reducing k_m to k_m - k_z. The paper gives no value,
+        so the default is 0 (F_z ignored).
+
+    Examples
+    --------
+    >>> v = Vehicle()
+    >>> round(v.motor_constant, 4)
+    0.9801
+    """
+
+    sprung_mass_kg: float = 320.0
+    stator_mass_kg: float = 35.0
+    rotor_tyre_mass_kg: float = 40.0
+    spring_N_per_m: float = 22000.0
+    motor_stiffness_N_per_m: float = 3.85e6
+    tyre_stiffness_N_per_m: float = 1.9e5
+    thrust_N_per_A: float = 0.99
+    emf_V_s_per_m: float = 0.99
+    magnetic_stiffness_N_per_m: float = 0.0
+
+    def __post_init__(self):
+        for name in ("sprung_mass_kg", "stator_mass_kg", "rotor_tyre_mass_kg", "spring_N_per_m",
+                     "motor_stiffness_N_per_m", "tyre_stiffness_N_per_m", "thrust_N_per_A", "emf_V_s_per_m"):
+            value = getattr(self, name)
+            if not value > 0:
+                raise ValueError(f"{name} must be positive, got {value!r}")
+        if not 0 <= self.magnetic_stiffness_N_per_m < self.motor_stiffness_N_per_m:
+            raise ValueError("magnetic_stiffness_N_per_m must lie in [0, motor_stiffness_N_per_m)")
+
+    @property
+    def motor_constant(self) -> float:
+        """k_t * k_e, the factor turning the electrical admittance into N s/m."""
+        return self.thrust_N_per_A * self.emf_V_s_per_m
+
+    @property
+    def stator_rotor_stiffness_N_per_m(self) -> float:
+        """Net stiffness between stator and rotor, k_m - k_z."""
+        return self.motor_stiffness_N_per_m - self.magnetic_stiffness_N_per_m
+
+    def with_motor_constant(self, motor_constant: float) -> "Vehicle":
+        """Same vehicle with k_t = k_e = sqrt(motor_constant)."""
+        root = float(motor_constant) ** 0.5
+        return replace(self, thrust_N_per_A=root, emf_V_s_per_m=root)
+
+
+TABLE1 = Vehicle()

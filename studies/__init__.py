@@ -1,0 +1,1 @@
+"""Studies: compositions of :mod:`formulations` and :mod:`solvers` into tables, figures and reports."""
