@@ -11,10 +11,15 @@ from .quartercar import OUTPUTS, QuarterCar
 from .road import Road
 from .vehicle import Vehicle
 
-#: A loop is called stable only if every eigenvalue has Re < -STABILITY_EPS * ||A||_1: closer to
-#: the imaginary axis than that, double precision cannot tell the mode from an undamped one and
-#: the Lyapunov equation is numerically singular.
-STABILITY_EPS = 100 * np.finfo(float).eps
+_EPS = np.finfo(float).eps
+#: Every eigenvalue must satisfy Re(lambda) < -MARGINAL_RTOL |lambda|: closer to the imaginary
+#: axis than that, a mode cannot be told from an undamped one in double precision.
+MARGINAL_RTOL = 1e3 * _EPS
+#: Below Re(lambda) = -TRUSTED_EPS ||A||_1 the Lyapunov solution is well resolved; between the
+#: two bounds the RMS is accepted only if the controllability and observability Gramians agree.
+TRUSTED_EPS = 1e4 * _EPS
+#: relative agreement demanded of the two Gramian routes in the doubtful band
+CROSS_CHECK_RTOL = 1e-9
 
 
 class NotStable(ArithmeticError):
@@ -38,11 +43,19 @@ def spectral_abscissa(A: np.ndarray) -> float:
     return float(np.max(linalg.eigvals(A).real))
 
 
+def stability_class(A: np.ndarray) -> str:
+    """``"stable"``, ``"doubtful"`` (stable, but close to the axis for the matrix scale) or ``"not stable"``."""
+    if not np.all(np.isfinite(A)):
+        return "not stable"
+    lam = linalg.eigvals(A)
+    if np.any(lam.real >= -MARGINAL_RTOL * np.abs(lam)):
+        return "not stable"
+    return "stable" if lam.real.max() < -TRUSTED_EPS * np.linalg.norm(A, 1) else "doubtful"
+
+
 def is_stable(A: np.ndarray) -> bool:
     """Asymptotic stability with a margin resolvable in double precision."""
-    if not np.all(np.isfinite(A)):
-        return False
-    return spectral_abscissa(A) < -STABILITY_EPS * np.linalg.norm(A, 1)
+    return stability_class(A) != "not stable"
 
 
 def gramian(A: np.ndarray, B: np.ndarray, refine: int = 2) -> np.ndarray:
@@ -68,11 +81,22 @@ def gramian(A: np.ndarray, B: np.ndarray, refine: int = 2) -> np.ndarray:
     return 0.5 * (P + P.T)
 
 
-def rms_from_state_space(A, B, C, noise_intensity: float) -> RMS:
-    if not is_stable(A):
+def output_variances(A, B, C) -> np.ndarray:
+    """Unit-intensity output variances diag(C P C^T), cross-checked where the loop is doubtful."""
+    verdict = stability_class(A)
+    if verdict == "not stable":
         raise NotStable("the closed loop is not asymptotically stable")
-    P = gramian(A, B)
-    var = noise_intensity * np.einsum("ij,jk,ik->i", C, P, C)
+    var = np.einsum("ij,jk,ik->i", C, gramian(A, B), C)
+    if verdict == "doubtful":
+        dual = np.array([(B.T @ gramian(A.T, c[:, None]) @ B).item() for c in C])
+        if not np.allclose(var, dual, rtol=CROSS_CHECK_RTOL, atol=0):
+            raise NotStable("the loop is so lightly damped that its RMS cannot be resolved "
+                            "in double precision: treated as not stable")
+    return var
+
+
+def rms_from_state_space(A, B, C, noise_intensity: float) -> RMS:
+    var = noise_intensity * output_variances(A, B, C)
     if np.any(~np.isfinite(var)) or np.any(var < 0):
         raise NotStable("the Lyapunov solution is not finite and positive: the loop is not stable")
     return RMS(*np.sqrt(var))

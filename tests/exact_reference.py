@@ -7,7 +7,10 @@ n(s) n(-s) = d(s) x(-s) + d(-s) x(s) (deg x < m = deg d).
 """
 from __future__ import annotations
 
+import mpmath
 import sympy as sp
+
+mpmath.mp.dps = 40
 
 S = sp.Symbol("s")
 
@@ -110,5 +113,7 @@ def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rat
     for k, numk in outs.items():
         g = sp.gcd(numk, det)
         nk, dk = sp.quo(numk, g), sp.quo(det, g) * road_den
-        result[k] = float(sp.sqrt(R(q) * g2 * h2_squared(nk, dk)).evalf(30))
+        var = R(q) * g2 * h2_squared(nk, dk)
+        # sqrt in 40-digit floating point: sympy's exact sqrt would try to factor the rational
+        result[k] = float(mpmath.sqrt(mpmath.mpf(var.p) / var.q))
     return result

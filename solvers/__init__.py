@@ -1,0 +1,1 @@
+"""Optimisers behind one small problem interface; they know nothing about suspensions."""

@@ -1,0 +1,82 @@
+"""H2 RMS against the exact rational reference, over the whole search box."""
+import itertools
+
+import numpy as np
+import pytest
+
+from exact_reference import exact_rms
+from formulations.h2 import NotStable, evaluate
+from formulations.networks import PRESETS, resolve
+from formulations.paper import TABLE2_SI
+from formulations.quartercar import QuarterCar
+from formulations.road import Road
+
+UPPER = {"L": 0.8, "C": 0.8, "R": 1000.0}
+LOWER = 1e-9
+ROAD = Road(noise_intensity=0.5)
+#: the issue's exception: an all-but-undamped loop may be 1e-3 off or called not stable
+UNDAMPED_BA = 1e4
+
+
+def corners(net):
+    for bits in itertools.product((0, 1), repeat=len(net.names)):
+        yield {n: (UPPER[n[0]] if b else LOWER) for n, b in zip(net.names, bits)}
+
+
+def random_points(net, n, seed):
+    rng = np.random.default_rng(seed)
+    for _ in range(n):
+        yield {k: 10 ** rng.uniform(np.log10(LOWER), np.log10(UPPER[k[0]])) for k in net.names}
+
+
+def check(net, values):
+    exact = exact_rms(net, values, q=0.5)
+    try:
+        ours = evaluate(QuarterCar(net), values, ROAD).as_dict()
+    except NotStable:
+        ours = None
+    if exact is None:
+        assert ours is None, f"exact reference: not stable; ours: {ours}"
+        return 0.0
+    if ours is None:
+        assert exact["BA"] > UNDAMPED_BA, f"ours: not stable; exact {exact} at {values}"
+        return 0.0
+    err = max(abs(ours[k] - exact[k]) / exact[k] for k in exact)
+    tol = 1e-3 if exact["BA"] > UNDAMPED_BA else 1e-6
+    assert err <= tol, f"relative error {err:.3g} at {values}: exact {exact}, ours {ours}"
+    return err if exact["BA"] <= UNDAMPED_BA else 0.0
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_presets_at_corners_random_points_and_paper_values(name):
+    net = resolve(name)
+    points = [*corners(net), *random_points(net, 6, seed=int(name[1:])), TABLE2_SI[name]]
+    worst = max(check(net, v) for v in points)
+    assert worst <= 1e-6
+
+
+def test_passive_damper_matches_exact():
+    for c in (50.0, 860.6, 5000.0):
+        exact = exact_rms(None, None, damping=c, q=0.5)
+        ours = evaluate(QuarterCar(None), {"c": c}, ROAD).as_dict()
+        for k in exact:
+            assert ours[k] == pytest.approx(exact[k], rel=1e-9)
+
+
+@pytest.mark.parametrize("text", [
+    "a-b:C1 a-c:R c-b:L1",          # capacitor straight across the terminals: improper admittance
+    "a-c:L1 c-b:L2 a-b:R",          # inductive path a-b: pole at s=0, an inductor loop with k_s
+    "a-c:C1 c-b:C2 a-b:R",          # capacitor-only cut-set at c: conserved charge
+    "a-c:R c-d:L1 d-b:C1 a-d:C2",
+])
+def test_structural_special_cases(text):
+    net = resolve(text)
+    values = {n: {"R": 1e-3, "L": 1e-3, "C": 0.3}[n[0]] for n in net.names}
+    assert check(net, values) <= 1e-6
+
+
+def test_lossless_loop_is_not_stable():
+    net = resolve("a-c:L1 c-b:C1")
+    with pytest.raises(NotStable):
+        evaluate(QuarterCar(net), {"L1": 1e-3, "C1": 0.1}, ROAD)
+    assert exact_rms(net, {"L1": 1e-3, "C1": 0.1}, q=0.5) is None
