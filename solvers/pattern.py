@@ -47,7 +47,11 @@ point outside the box is *projected* onto it (it is only a guess; the axial
 move from it decides); if the projection lands on the reference point the
 pattern move is skipped. ``x0`` outside the box is projected. Constraints use
 the extreme barrier: an infeasible or undefined point has value ``+inf``, so
-it is never accepted. Points are memoised, so a probe revisiting an
+it is never accepted. ``phase1=True`` (default): if ``x0`` is infeasible or
+undefined, the same method first minimises the constraint violation
+(``inf`` where undefined) and stops at the first feasible point, from which
+the barrier search starts; without it a barrier search from an infeasible
+start cannot move. Points are memoised, so a probe revisiting an
 evaluated point costs nothing.
 
 ``history`` holds ``(n_evals, best feasible f)``; ``info`` has the move
@@ -60,7 +64,8 @@ import numpy as np
 
 from ._tracking import Tracker, start_point
 
-DEFAULTS = dict(delta0=0.1, alpha=1.0, beta=0.5, tol=1e-6, restarts=0, batch=False, trace=False)
+DEFAULTS = dict(delta0=0.1, alpha=1.0, beta=0.5, tol=1e-6, restarts=0, batch=False, phase1=True,
+                trace=False)
 
 
 def _axial(y, fy, step, lo, hi, batch):
@@ -148,6 +153,23 @@ class _BudgetSpent(Exception):
     pass
 
 
+class _FoundFeasible(Exception):
+    def __init__(self, x):
+        self.x = x
+
+
+def _drive(gen, value):
+    """Run an ask-tell generator on ``value``; returns its status."""
+    try:
+        pts = next(gen)
+        while True:
+            pts = gen.send([value(p) for p in pts])
+    except StopIteration as stop:
+        return stop.value[2]
+    finally:
+        gen.close()
+
+
 def solve(problem, x0=None, budget=None, seed=0, **options):
     """Minimise ``problem`` with the paper's Hooke-Jeeves pattern search.
 
@@ -161,7 +183,8 @@ def solve(problem, x0=None, budget=None, seed=0, **options):
     seed : int
         Recorded only; the method is deterministic.
     **options
-        ``delta0, alpha, beta, tol, restarts, batch, trace`` (module docstring).
+        ``delta0, alpha, beta, tol, restarts, batch, phase1, trace``
+        (module docstring).
 
     Returns
     -------
@@ -176,34 +199,49 @@ def solve(problem, x0=None, budget=None, seed=0, **options):
     width = hi - lo
     tracker = Tracker(problem, budget)
     memo: dict = {}
-    log: list = []
     hits = [0]
 
-    def value(p):
+    def evaluate(p):
         key = np.round((p - lo) / width, 12).tobytes()
         hits[0] += key in memo
         if key not in memo:
             if tracker.exhausted:
                 raise _BudgetSpent
-            ev = tracker(p)
-            memo[key] = ev.f if ev.feasible else np.inf  # extreme barrier
+            memo[key] = tracker(p)
         return memo[key]
 
-    core_opts = {k: opts[k] for k in ("delta0", "alpha", "beta", "tol", "restarts", "batch")}
-    gen = hooke_jeeves(start_point(problem, x0), lo, hi, log=log, **core_opts)
-    status = "budget"
+    def barrier(p):
+        ev = evaluate(p)
+        return ev.f if ev.feasible else np.inf
+
+    def violation(p):
+        ev = evaluate(p)
+        if ev.feasible:
+            raise _FoundFeasible(p)
+        return ev.violation  # inf where undefined
+
+    core = {k: opts[k] for k in ("delta0", "alpha", "beta", "tol", "restarts", "batch")}
+    x, log1, log = start_point(problem, x0), [], []
+    info = {"phase1_evals": 0}
     try:
-        pts = next(gen)
-        while True:
-            pts = gen.send([value(p) for p in pts])
-    except StopIteration as stop:
-        status = stop.value[2]
+        start_ok = evaluate(x).feasible
+        hits[0] = -1  # the generator will ask for x0 again: not a repeat
+        if opts["phase1"] and not start_ok:
+            try:
+                _drive(hooke_jeeves(x, lo, hi, log=log1, **{**core, "restarts": 0}), violation)
+                status = "no feasible point found"
+            except _FoundFeasible as found:
+                x = found.x
+            info["phase1_evals"] = tracker.n_evals
+        if not log1 or tracker.best.feasible:
+            status = _drive(hooke_jeeves(x, lo, hi, log=log, **core), barrier)
     except _BudgetSpent:
-        gen.close()
+        status = "budget"
     events = [e[0] for e in log]
-    info = {k: events.count(k) for k in ("axial", "pattern", "fallback", "shrink", "restart")}
+    info.update({k: events.count(k) for k in ("axial", "pattern", "fallback", "shrink", "restart")})
     info["final_frac"] = log[-1][3] if log else opts["delta0"]
     info["memo_hits"] = hits[0]
     if opts["trace"]:
         info["trace"] = [(e, x.tolist(), f, fr) for e, x, f, fr in log]
+        info["phase1_trace"] = [(e, x.tolist(), f, fr) for e, x, f, fr in log1]
     return tracker.result("pattern", status, seed, {**opts, "budget": budget}, info=info)

@@ -247,6 +247,20 @@ def test_pattern_solve_memo_batch_and_bounds():
     assert r3.info["restart"] == 1 and tuple(r3.x) == (1, .125) and r3.n_evals == 15
 
 
+def test_pattern_phase1_from_infeasible_start():
+    # axis_quad from (0.5, 2.5), h = max(y - 1, 0) = 1.5, steps 0.1 * 5 = 0.5. By hand:
+    # e1 probes keep h; -e2 (0.5, 2) h = 1 -> pattern (0.5, 1.5) h = .5; its e1 probes keep h,
+    # +e2 is (0.5, 2) again (memo), -e2 (0.5, 1) h = 0: feasible, phase 1 ends after 9 evals.
+    r = SOLVERS["pattern"](axis_quad(), x0=[0.5, 2.5], trace=True)
+    assert r.info["phase1_evals"] == 9
+    assert [e for e, *_ in r.info["phase1_trace"]] == ["start", "axial", "pattern"]
+    assert r.info["trace"][0][:2] == ("start", [0.5, 1.0])
+    assert r.feasible and r.x == pytest.approx([1, 1], abs=1e-5)
+    stuck = SOLVERS["pattern"](axis_quad(), x0=[0.5, 2.5], phase1=False)
+    # every probe is +inf to the barrier: no move; the least infeasible probe is reported
+    assert not stuck.feasible and stuck.info["axial"] == 0 and tuple(stuck.x) == (0.5, 2.0)
+
+
 # ---------------------------------------------------------------- known optima
 CASES = [("pattern", "axis_quad", {}), ("pattern", "rosen_disk", {}),
          ("pymoo-ps", "axis_quad", {}), ("pymoo-ps", "rosen_disk", {}),
