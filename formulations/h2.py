@@ -12,14 +12,13 @@ from .road import Road
 from .vehicle import Vehicle
 
 _EPS = np.finfo(float).eps
-#: Every eigenvalue must satisfy Re(lambda) < -MARGINAL_RTOL |lambda|: closer to the imaginary
-#: axis than that, a mode cannot be told from an undamped one in double precision.
-MARGINAL_RTOL = 1e3 * _EPS
-#: Below Re(lambda) = -TRUSTED_EPS ||A||_1 the Lyapunov solution is well resolved; between the
-#: two bounds the RMS is accepted only if the controllability and observability Gramians agree.
+#: Below Re(lambda) = -TRUSTED_EPS ||A||_1 for every eigenvalue, one Lyapunov solve is accurate.
 TRUSTED_EPS = 1e4 * _EPS
-#: relative agreement demanded of the two Gramian routes in the doubtful band
-CROSS_CHECK_RTOL = 1e-9
+#: Otherwise the solution is refined (residuals in extended precision) and accepted only if the
+#: output variances settle to this relative change: a lightly damped loop whose Lyapunov
+#: equation is numerically singular does not settle and is reported as not stable.
+SETTLE_RTOL = 1e-7
+REFINE_STEPS = 4
 
 
 class NotStable(ArithmeticError):
@@ -43,63 +42,67 @@ def spectral_abscissa(A: np.ndarray) -> float:
     return float(np.max(linalg.eigvals(A).real))
 
 
-def stability_class(A: np.ndarray) -> str:
-    """``"stable"``, ``"doubtful"`` (stable, but close to the axis for the matrix scale) or ``"not stable"``."""
-    if not np.all(np.isfinite(A)):
-        return "not stable"
-    lam = linalg.eigvals(A)
-    if np.any(lam.real >= -MARGINAL_RTOL * np.abs(lam)):
-        return "not stable"
-    return "stable" if lam.real.max() < -TRUSTED_EPS * np.linalg.norm(A, 1) else "doubtful"
-
-
-def is_stable(A: np.ndarray) -> bool:
-    """Asymptotic stability with a margin resolvable in double precision."""
-    return stability_class(A) != "not stable"
-
-
-def gramian(A: np.ndarray, B: np.ndarray, refine: int = 2) -> np.ndarray:
-    """Controllability Gramian P of A P + P A^T + B B^T = 0 (Bartels-Stewart).
-
-    A few steps of iterative refinement with residuals in extended precision
-    recover the accuracy that stiff, widely graded loops lose in one solve.
-    """
-    Q = B @ B.T
+def _lyap(A, Q):
     with warnings.catch_warnings():
-        # scipy warns and perturbs when lambda_i + lambda_j ~ 0; is_stable() has excluded that
+        # scipy warns and perturbs when lambda_i + lambda_j ~ 0; the settling test below judges that
         warnings.simplefilter("ignore", RuntimeWarning)
-        P = linalg.solve_continuous_lyapunov(A, -Q)
-    if refine:
-        Al, Ql = A.astype(np.longdouble), Q.astype(np.longdouble)
-        for _ in range(refine):
-            Pl = P.astype(np.longdouble)
-            resid = (Al @ Pl + Pl @ Al.T + Ql).astype(float)
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", RuntimeWarning)
-                dP = linalg.solve_continuous_lyapunov(A, -resid)
-            P = P + dP
+        return linalg.solve_continuous_lyapunov(A, -Q)
+
+
+def gramian(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """Controllability Gramian P of A P + P A^T + B B^T = 0 (Bartels-Stewart, one solve)."""
+    P = _lyap(A, B @ B.T)
     return 0.5 * (P + P.T)
 
 
 def output_variances(A, B, C) -> np.ndarray:
-    """Unit-intensity output variances diag(C P C^T), cross-checked where the loop is doubtful."""
-    verdict = stability_class(A)
-    if verdict == "not stable":
-        raise NotStable("the closed loop is not asymptotically stable")
-    var = np.einsum("ij,jk,ik->i", C, gramian(A, B), C)
-    if verdict == "doubtful":
-        dual = np.array([(B.T @ gramian(A.T, c[:, None]) @ B).item() for c in C])
-        if not np.allclose(var, dual, rtol=CROSS_CHECK_RTOL, atol=0):
-            raise NotStable("the loop is so lightly damped that its RMS cannot be resolved "
-                            "in double precision: treated as not stable")
+    """Unit-intensity output variances diag(C P C^T); raises :class:`NotStable` where there are none.
+
+    A loop whose eigenvalues all lie well inside the left half-plane for its matrix scale
+    takes one solve. Otherwise the Gramian is refined with residuals in extended precision
+    and the variances must settle (relative change <= SETTLE_RTOL); an undamped or
+    numerically undamped loop does not settle.
+    """
+    if not np.all(np.isfinite(A)):
+        raise NotStable("the state matrix is not finite")
+    abscissa = spectral_abscissa(A)
+    scale = np.linalg.norm(A, 1)
+    if abscissa > TRUSTED_EPS * scale:
+        raise NotStable("the closed loop is unstable")
+    Q = B @ B.T
+    P = _lyap(A, Q)
+    var = np.einsum("ij,jk,ik->i", C, P, C)
+    if abscissa >= -TRUSTED_EPS * scale:
+        Al, Ql = A.astype(np.longdouble), Q.astype(np.longdouble)
+        change = np.inf
+        for _ in range(REFINE_STEPS):
+            Pl = P.astype(np.longdouble)
+            P = P + _lyap(A, (Al @ Pl + Pl @ Al.T + Ql).astype(float))
+            new = np.einsum("ij,jk,ik->i", C, P, C)
+            change = np.max(np.abs(new - var) / np.abs(new))
+            var = new
+            if change <= 1e-3 * SETTLE_RTOL:
+                break
+        if not change <= SETTLE_RTOL:
+            raise NotStable("the loop is undamped or so lightly damped that its RMS cannot be "
+                            "resolved in double precision: treated as not stable")
+    if np.any(~np.isfinite(var)) or np.any(var <= 0):
+        raise NotStable("the Lyapunov solution is not positive: the loop is not stable")
     return var
 
 
 def rms_from_state_space(A, B, C, noise_intensity: float) -> RMS:
-    var = noise_intensity * output_variances(A, B, C)
-    if np.any(~np.isfinite(var)) or np.any(var < 0):
-        raise NotStable("the Lyapunov solution is not finite and positive: the loop is not stable")
-    return RMS(*np.sqrt(var))
+    return RMS(*np.sqrt(noise_intensity * output_variances(A, B, C)))
+
+
+def is_stable(A: np.ndarray, B: np.ndarray | None = None, C: np.ndarray | None = None) -> bool:
+    """True if the loop has finite, resolvable RMS outputs (B and C default to identity)."""
+    n = A.shape[0]
+    try:
+        output_variances(A, np.eye(n) if B is None else B, np.eye(n) if C is None else C)
+        return True
+    except NotStable:
+        return False
 
 
 def evaluate(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehicle = Vehicle()) -> RMS:
@@ -116,4 +119,4 @@ def evaluate(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehi
     return rms_from_state_space(A, B, C, road.noise_intensity)
 
 
-__all__ = ["RMS", "NotStable", "evaluate", "gramian", "is_stable", "OUTPUTS"]
+__all__ = ["RMS", "NotStable", "evaluate", "gramian", "is_stable", "output_variances", "OUTPUTS"]

@@ -59,7 +59,7 @@ def simulate(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehi
              duration_s: float = 100.0, dt_s: float = 1e-3, seed: int = 0) -> Simulation:
     """Simulate from the stationary distribution, so no start-up transient biases the RMS."""
     A, B, C = model.state_space(vehicle, params, road.decay_per_s, road.gain)
-    if not is_stable(A):
+    if not is_stable(A, B, C):
         raise NotStable("the closed loop is not asymptotically stable")
     phi, qd = discretise(A, B, road.noise_intensity, dt_s)
     rng = np.random.default_rng(seed)

@@ -57,8 +57,12 @@ def h2_squared(num: sp.Poly, den: sp.Poly) -> sp.Rational:
     return sp.Rational(sol[xs[m - 1]] / den.LC())
 
 
-def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rational(1, 2)):
-    """Exact (BA, SWS, DTL) RMS as Rationals' square roots (floats), or None if not stable."""
+def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rational(1, 2), with_damping=False):
+    """Exact (BA, SWS, DTL) RMS (floats from exact variances), or None if not stable.
+
+    With ``with_damping`` the result also has ``min_damping_ratio``, the smallest
+    -Re(p)/|p| over the exact closed-loop poles p.
+    """
     from formulations.vehicle import Vehicle
 
     v = vehicle or Vehicle()
@@ -107,7 +111,8 @@ def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rat
     common = det
     for numk in outs.values():
         common = sp.gcd(common, numk)
-    if not hurwitz(sp.quo(det, common)):
+    char = sp.quo(det, common)
+    if not hurwitz(char):
         return None
     result = {}
     for k, numk in outs.items():
@@ -116,4 +121,7 @@ def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rat
         var = R(q) * g2 * h2_squared(nk, dk)
         # sqrt in 40-digit floating point: sympy's exact sqrt would try to factor the rational
         result[k] = float(mpmath.sqrt(mpmath.mpf(var.p) / var.q))
+    if with_damping:
+        roots = mpmath.polyroots([mpmath.mpf(c.p) / c.q for c in char.all_coeffs()], maxsteps=400, extraprec=400)
+        result["min_damping_ratio"] = float(min(-mpmath.re(r) / abs(r) for r in roots))
     return result

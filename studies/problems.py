@@ -1,0 +1,54 @@
+"""The Table 2 problem of :mod:`formulations.table2`, behind the solvers' problem interface."""
+from __future__ import annotations
+
+import numpy as np
+
+from formulations.quartercar import QuarterCar
+from formulations.road import Road
+from formulations.table2 import CONSTRAINTS, Table2
+from solvers.problem import BaseProblem, Evaluation
+
+
+class SuspensionProblem(BaseProblem):
+    """min DTL/DTL_pas s.t. BA, SWS, DTL ratios <= 1, in log10 element values."""
+
+    def __init__(self, label: str, table2: Table2):
+        super().__init__(f"table2:{label}", table2.lower_log10, table2.upper_log10, len(CONSTRAINTS))
+        self.label, self.table2 = label, table2
+
+    def _evaluate(self, x):
+        rms = self.table2.rms(x)
+        if rms is None:
+            return Evaluation.undefined(self.n_constraints)
+        f, g = self.table2.objective_and_constraints(rms)
+        return Evaluation(f, g, True)
+
+    def _build_casadi(self):
+        return self.table2.casadi_nlp()
+
+    def provenance(self) -> dict:
+        t = self.table2
+        return {"network": self.label,
+                "netlist": None if t.model.network is None else t.model.network.text(),
+                "speed_m_s": t.road.speed_m_s, "noise_intensity": t.road.noise_intensity,
+                "baseline_damping_Ns_per_m": t.baseline_damping_Ns_per_m,
+                "motor_constant": t.vehicle.motor_constant}
+
+
+def table2_problem(network: str, speed_m_s: float = 20.0, noise_intensity: float | None = None,
+                   baseline_damping: float | None = None, vehicle=None, upper_si=None) -> SuspensionProblem:
+    """The Table 2 problem for a preset name or a netlist text."""
+    from formulations.networks import resolve
+
+    kwargs = {"road": Road(speed_m_s=speed_m_s, **({"noise_intensity": noise_intensity} if noise_intensity else {}))}
+    if baseline_damping:
+        kwargs["baseline_damping_Ns_per_m"] = baseline_damping
+    if vehicle is not None:
+        kwargs["vehicle"] = vehicle
+    if upper_si is not None:
+        kwargs["upper_si"] = upper_si
+    return SuspensionProblem(network, Table2(QuarterCar(resolve(network)), **kwargs))
+
+
+def values_of(problem: SuspensionProblem, x) -> dict:
+    return problem.table2.values(np.asarray(x, dtype=float))
