@@ -85,7 +85,7 @@ class Table2:
 
         from .h2_casadi import rms_expression
 
-        x = cs.SX.sym("x", len(self.names))
+        x = cs.MX.sym("x", len(self.names))
         p = cs.exp(math.log(10.0) * x)
         r = rms_expression(self.model, p, self.vehicle, self.road)
         base = self.baseline()

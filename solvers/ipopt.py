@@ -52,7 +52,8 @@ def _nlpsol(problem, ipopt_opts: dict, expand: bool):
     spec = {"x": xs, "f": f}
     if problem.n_constraints:
         spec["g"] = g
-    opts = {"print_time": False, "ipopt": dict(ipopt_opts)}
+    # NaN where the loop is unstable is expected: IPOPT backtracks; do not print a warning each time
+    opts = {"print_time": False, "show_eval_warnings": False, "ipopt": dict(ipopt_opts)}
     solver = None
     if expand:
         try:

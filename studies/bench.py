@@ -1,0 +1,173 @@
+"""The solver benchmark on the Table 2 problem: runs, success rates, data and performance profiles."""
+from __future__ import annotations
+
+import statistics
+from pathlib import Path
+
+import numpy as np
+
+from .runs import run
+from .store import RunStore
+
+DEFAULT_SOLVERS = ("pattern", "ipopt", "multistart", "nomad", "pymoo-ps", "de")
+#: evaluation budgets of the default bench (ipopt and multistart: iteration limit per solve)
+DEFAULT_BUDGETS = {"pattern": 3000, "ipopt": 3000, "multistart": 3000, "nomad": 600, "pymoo-ps": 3000, "de": 3000}
+#: a run succeeds if feasible and J <= best_J * (1 + SUCCESS_RTOL)
+SUCCESS_RTOL = 1e-4
+
+
+def run_all(networks, solvers, seeds, out_dir, scheduler=None, budgets=None, speed_m_s=20.0,
+            progress=True, multistart_starts=8) -> list[dict]:
+    """Run every (network, solver, seed); finished runs are read back from ``out_dir/runs.jsonl``."""
+    budgets = {**DEFAULT_BUDGETS, **(budgets or {})}
+    store = RunStore(Path(out_dir) / "runs.jsonl")
+    todo = [(n, s, k) for n in networks for s in solvers for k in range(seeds)]
+    client = None
+    bar = _progress(len(todo), progress)
+    try:
+        for network, solver, seed in todo:
+            key = (network, solver, seed, budgets[solver], speed_m_s)
+            bar.set_postfix_str(f"{network} {solver} seed {seed}")
+            if key not in store:
+                options = {}
+                if solver == "multistart":
+                    client = client or _client(scheduler)
+                    options = {"client": client, "n_starts": multistart_starts}
+                rec = run(network, solver, seed, budgets[solver], speed_m_s, **options)
+                rec["budget"] = budgets[solver]
+                store.add(rec)
+            bar.update(1)
+    finally:
+        bar.close()
+        if client is not None:
+            client.close()
+    return [r for r in store.all() if (r["network"], r["solver"]) in {(n, s) for n in networks for s in solvers}
+            and r["seed"] < seeds and r.get("speed_m_s") == speed_m_s]
+
+
+def _client(scheduler):
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        return Client(scheduler)
+    return Client(LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None))
+
+
+def _progress(total, enabled):
+    from tqdm import tqdm
+
+    return tqdm(total=total, disable=not enabled, desc="bench", unit="run", leave=False)
+
+
+def best_known(records) -> dict:
+    best = {}
+    for r in records:
+        if r["feasible"] and r["J"] is not None:
+            best[r["network"]] = min(best.get(r["network"], np.inf), r["J"])
+    return best
+
+
+def evals_to_target(rec, target) -> int | None:
+    """Evaluations the run needed to first reach ``target`` (None if it never did)."""
+    if not (rec["feasible"] and rec["J"] is not None and rec["J"] <= target):
+        return None
+    for entry in rec.get("history") or []:
+        if len(entry) == 2 and entry[1] is not None and entry[1] <= target:
+            return int(entry[0])
+    return int(rec["n_evals"])
+
+
+def summary(records) -> dict:
+    """The ``hmdv bench --json`` summary."""
+    best = best_known(records)
+    networks = {n: {"best_J": best.get(n)} for n in sorted({r["network"] for r in records})}
+    solvers = {}
+    for s in sorted({r["solver"] for r in records}):
+        runs = [r for r in records if r["solver"] == s]
+        ok, evals, walls = 0, [], []
+        for r in runs:
+            target = best.get(r["network"], np.inf) * (1 + SUCCESS_RTOL)
+            e = evals_to_target(r, target)
+            if e is not None:
+                ok += 1
+                evals.append(e)
+                walls.append(r["wall_s"] * e / max(r["n_evals"], 1))
+        solvers[s] = {"success_rate": ok / len(runs) if runs else 0.0,
+                      "median_evals": statistics.median(evals) if evals else None,
+                      "median_wall_s": statistics.median(walls) if walls else None,
+                      "median_run_wall_s": statistics.median(r["wall_s"] for r in runs) if runs else None,
+                      "runs": len(runs),
+                      "networks_within_0.1pct": sum(
+                          any(r2["feasible"] and r2["J"] is not None and r2["J"] <= best[n] * 1.001
+                              for r2 in runs if r2["network"] == n) for n in best)}
+    return {"networks": networks, "solvers": solvers}
+
+
+def profiles(records, out_dir) -> dict:
+    """Moré-Wild data profiles and Dolan-Moré performance profiles (evaluations) as PNG files."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    best = best_known(records)
+    problems = sorted({(r["network"], r["seed"]) for r in records})
+    solvers = sorted({r["solver"] for r in records})
+    dims = {r["network"]: len(r["values"] or {}) or 5 for r in records}
+    cost = {}
+    for r in records:
+        target = best.get(r["network"], np.inf) * (1 + SUCCESS_RTOL)
+        e = evals_to_target(r, target)
+        cost[(r["solver"], r["network"], r["seed"])] = np.inf if e is None else e
+    out = {}
+    fig, ax = plt.subplots(figsize=(6, 4))
+    kappa = np.logspace(0, 4, 200)
+    for s in solvers:
+        units = [cost.get((s, n, k), np.inf) / (dims[n] + 1) for n, k in problems]
+        ax.step(kappa, [np.mean([u <= kp for u in units]) for kp in kappa], where="post", label=s)
+    ax.set_xscale("log")
+    ax.set_xlabel("budget in simplex gradients, evaluations / (n + 1)")
+    ax.set_ylabel("fraction of problems solved")
+    ax.set_title(f"Data profiles (Moré-Wild), success within {SUCCESS_RTOL:g} of best J")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    out["data_profile"] = str(Path(out_dir) / "data_profile.png")
+    fig.savefig(out["data_profile"], dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    tau = np.logspace(0, 3, 200)
+    for s in solvers:
+        ratios = []
+        for n, k in problems:
+            best_cost = min(cost.get((t, n, k), np.inf) for t in solvers)
+            ratios.append(cost.get((s, n, k), np.inf) / best_cost if np.isfinite(best_cost) else np.inf)
+        ax.step(tau, [np.mean([q <= t for q in ratios]) for t in tau], where="post", label=s)
+    ax.set_xscale("log")
+    ax.set_xlabel("performance ratio tau (evaluations / best solver's evaluations)")
+    ax.set_ylabel("fraction of problems")
+    ax.set_title("Performance profiles (Dolan-Moré)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    out["performance_profile"] = str(Path(out_dir) / "performance_profile.png")
+    fig.savefig(out["performance_profile"], dpi=120)
+    plt.close(fig)
+    return out
+
+
+def markdown(summ: dict, wall_total_s: float | None = None) -> str:
+    lines = ["# Solver benchmark on the Table 2 problem", "",
+             f"Success: feasible and J within {SUCCESS_RTOL:g} (relative) of the best J any run found.", "",
+             "| network | best known J |", "|---|---|"]
+    for n, v in summ["networks"].items():
+        lines.append(f"| {n} | {v['best_J']:.6f} |" if v["best_J"] is not None else f"| {n} | none feasible |")
+    lines += ["", "| solver | runs | success rate | median evals to success | median wall s to success | "
+              "median run wall s | networks within 0.1% |", "|---|---|---|---|---|---|---|"]
+    fmt = lambda x, f: "-" if x is None else format(x, f)
+    for s, v in summ["solvers"].items():
+        lines.append(f"| {s} | {v['runs']} | {v['success_rate']:.2f} | {fmt(v['median_evals'], '.0f')} | "
+                     f"{fmt(v['median_wall_s'], '.3f')} | {fmt(v['median_run_wall_s'], '.3f')} | "
+                     f"{v['networks_within_0.1pct']} |")
+    if wall_total_s is not None:
+        lines += ["", f"Total wall time of this invocation: {wall_total_s:.1f} s."]
+    return "\n".join(lines) + "\n"

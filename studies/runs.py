@@ -1,0 +1,42 @@
+"""One optimisation run on the Table 2 problem, recorded with everything that produced it."""
+from __future__ import annotations
+
+from solvers import get_solver
+from solvers.result import jsonable
+
+from .problems import table2_problem
+
+
+def run(network: str, solver: str, seed: int = 0, budget: int | None = None, speed_m_s: float = 20.0,
+        noise_intensity: float | None = None, baseline_damping: float | None = None, **options) -> dict:
+    """Solve the Table 2 problem for ``network`` and return a JSON-able record."""
+    problem = table2_problem(network, speed_m_s, noise_intensity, baseline_damping)
+    solve = get_solver(solver)
+    result = solve(problem, budget=budget, seed=seed, **options)
+    return record(problem, result)
+
+
+def record(problem, result) -> dict:
+    """Result of ``solve`` on a SuspensionProblem, in SI, with provenance."""
+    values = problem.table2.values(result.x) if result.x is not None else None
+    rms = problem.table2.rms(result.x) if result.x is not None else None
+    return jsonable({
+        **problem.provenance(),
+        "solver": result.solver, "seed": result.seed,
+        "values": values, "rms": rms, "baseline_rms": problem.table2.baseline(),
+        "J": result.f if rms is not None else None,
+        "g": result.g, "feasible": bool(result.feasible and rms is not None),
+        "violation": _violation(result.g),
+        "n_evals": result.n_evals, "n_grad_evals": result.n_grad_evals,
+        "wall_s": result.wall_s, "status": result.status,
+        "history": result.history, "options": result.options,
+    })
+
+
+def _violation(g) -> float | None:
+    if g is None:
+        return None
+    try:
+        return float(sum(max(float(v), 0.0) for v in g))
+    except (TypeError, ValueError):
+        return None
