@@ -1,0 +1,123 @@
+"""The main job: every analysis of the paper, composed into ``results/report.md``.
+
+Each section writes its numbers to ``OUT/checkpoints/<section>.json``; a rerun reads
+them back instead of recomputing, so an interrupted study resumes where it stopped.
+"""
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+from .report import render
+
+#: (name, function name in this module); the report follows this order
+SECTIONS = ("calibration", "networks", "bench", "table2", "passivity_paper", "pareto", "analyses")
+
+
+def run_study(out_dir="results", quick=True, progress=True, fresh=False) -> Path:
+    """Run (or resume) every section and write the report; returns the report path."""
+    from tqdm import tqdm
+
+    out = Path(out_dir)
+    (out / "checkpoints").mkdir(parents=True, exist_ok=True)
+    results, timings = {}, {}
+    bar = tqdm(SECTIONS, desc="study", unit="section", disable=not progress)
+    for name in bar:
+        bar.set_postfix_str(name)
+        path = out / "checkpoints" / f"{name}.json"
+        if path.exists() and not fresh:
+            results[name] = json.loads(path.read_text())
+            continue
+        t0 = time.perf_counter()
+        results[name] = globals()[f"section_{name}"](out, quick, progress, results)
+        results[name]["wall_s"] = time.perf_counter() - t0
+        path.write_text(json.dumps(results[name], indent=2, default=str))
+    report = out / "report.md"
+    report.write_text(render(results, quick))
+    return report
+
+
+def section_calibration(out, quick, progress, results) -> dict:
+    from formulations.calibration import calibrate
+
+    cal = calibrate()
+    return {**cal.as_dict(), "cost": cal.cost}
+
+
+def section_networks(out, quick, progress, results) -> dict:
+    from formulations.networks import PRESETS, degrees, derived_coefficients, expression_text, printed_disagreements
+
+    rows = []
+    for name, text in PRESETS.items():
+        coeffs = derived_coefficients(name)
+        rows.append({"name": name, "netlist": text, "degrees": degrees(coeffs),
+                     "coefficients": {k: expression_text(v) for k, v in coeffs.items()},
+                     "printed_disagreements": printed_disagreements(name)})
+    return {"networks": rows}
+
+
+def section_bench(out, quick, progress, results) -> dict:
+    from formulations.networks import PRESETS
+
+    from . import bench
+
+    d = out / "bench"
+    d.mkdir(parents=True, exist_ok=True)
+    seeds = 1 if quick else 3
+    records = bench.run_all(list(PRESETS), bench.DEFAULT_SOLVERS, seeds, d, progress=progress)
+    summ = bench.summary(records)
+    figs = bench.profiles(records, d)
+    (d / "summary.md").write_text(bench.markdown(summ))
+    return {"summary": summ, "figures": {k: str(Path(v).relative_to(out)) for k, v in figs.items()},
+            "seeds": seeds, "runs": len(records)}
+
+
+def section_table2(out, quick, progress, results) -> dict:
+    from . import table2 as t2
+
+    records = _bench_records(out)
+    try:
+        from formulations.passivity import verdict_for_values
+    except ImportError:
+        verdict_for_values = None
+    rows = t2.table2(out / "table2", records=records, passivity=verdict_for_values, progress=progress)
+    extra = {}
+    try:
+        from formulations.retuned import best_damper
+
+        extra["z0_star"] = best_damper()
+    except ImportError:
+        pass
+    return {"rows": rows, "markdown": (out / "table2" / "table2.md").read_text(), **extra}
+
+
+def _bench_records(out) -> list:
+    from .store import RunStore
+
+    return RunStore(out / "bench" / "runs.jsonl").all()
+
+
+def section_passivity_paper(out, quick, progress, results) -> dict:
+    try:
+        from formulations.passivity import paper_report
+    except ImportError:
+        return {"skipped": "formulations.passivity.paper_report not available"}
+    return paper_report()
+
+
+def section_pareto(out, quick, progress, results) -> dict:
+    try:
+        from .pareto import all_fronts
+    except ImportError:
+        return {"skipped": "studies.pareto not available"}
+    return all_fronts(out / "pareto", points=12 if quick else 30, progress=progress)
+
+
+def section_analyses(out, quick, progress, results) -> dict:
+    try:
+        from . import analyses
+    except ImportError:
+        return {"skipped": "studies.analyses not available"}
+    optimised = {r["network"]: r["values"] for r in results["table2"]["rows"] if r.get("feasible")}
+    return analyses.run_all(out / "analyses", optimised, quick=quick, progress=progress)
