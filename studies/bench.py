@@ -83,7 +83,9 @@ def summary(records) -> dict:
     networks = {n: {"best_J": best.get(n)} for n in sorted({r["network"] for r in records})}
     solvers = {}
     for s in sorted({r["solver"] for r in records}):
-        runs = [r for r in records if r["solver"] == s]
+        # success is judged where some run found a feasible point; the other networks are
+        # reported as "none feasible" and excluded from the rates
+        runs = [r for r in records if r["solver"] == s and r["network"] in best]
         ok, evals, walls = 0, [], []
         for r in runs:
             target = best.get(r["network"], np.inf) * (1 + SUCCESS_RTOL)
@@ -157,7 +159,9 @@ def profiles(records, out_dir) -> dict:
 
 def markdown(summ: dict, wall_total_s: float | None = None) -> str:
     lines = ["# Solver benchmark on the Table 2 problem", "",
-             f"Success: feasible and J within {SUCCESS_RTOL:g} (relative) of the best J any run found.", "",
+             f"Success: feasible and J within {SUCCESS_RTOL:g} (relative) of the best J any run found. "
+             "Networks where no run found a feasible point are listed as none feasible and left out of "
+             "the rates.", "",
              "| network | best known J |", "|---|---|"]
     for n, v in summ["networks"].items():
         lines.append(f"| {n} | {v['best_J']:.6f} |" if v["best_J"] is not None else f"| {n} | none feasible |")

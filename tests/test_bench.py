@@ -1,0 +1,60 @@
+"""The bench and Table 2 studies: resuming, success rates, table contents."""
+import json
+
+import pytest
+
+import studies.bench as bench
+from formulations.paper import TABLE2_SI
+from studies.cli import main
+
+
+def test_bench_resumes_without_redoing_finished_runs(tmp_path, monkeypatch, capsys):
+    argv = ["bench", "--networks", "Z7,Z9", "--solvers", "ipopt", "--seeds", "1", "--out", str(tmp_path),
+            "--no-progress", "--json"]
+    assert main(argv) == 0
+    first = json.loads(capsys.readouterr().out)
+    lines = (tmp_path / "runs.jsonl").read_text().splitlines()
+    assert len(lines) == 2
+    # an interruption: the second run's line is cut short
+    (tmp_path / "runs.jsonl").write_text(lines[0] + "\n" + lines[1][:40])
+    calls = []
+    real = bench.run
+    monkeypatch.setattr(bench, "run", lambda *a, **k: calls.append(a[:2]) or real(*a, **k))
+    assert main(argv) == 0
+    second = json.loads(capsys.readouterr().out)
+    assert calls == [("Z9", "ipopt")]
+    assert second["networks"]["Z7"]["best_J"] == first["networks"]["Z7"]["best_J"]
+    assert set(second["solvers"]["ipopt"]) >= {"success_rate", "median_evals", "median_wall_s"}
+    assert (tmp_path / "data_profile.png").exists() and (tmp_path / "performance_profile.png").exists()
+
+
+def test_success_rate_counts_only_runs_within_tolerance_of_best():
+    def rec(net, solver, J, feasible=True):
+        return {"network": net, "solver": solver, "seed": 0, "J": J, "feasible": feasible, "n_evals": 100,
+                "wall_s": 1.0, "history": [[10, J * 1.1], [50, J]], "values": {"R": 1.0}}
+
+    records = [rec("A", "good", 1.0), rec("A", "bad", 1.01), rec("B", "good", 2.0), rec("B", "bad", 2.0001),
+               rec("C", "good", 5.0, feasible=False)]
+    s = bench.summary(records)
+    assert s["networks"]["A"]["best_J"] == 1.0 and s["networks"]["C"]["best_J"] is None
+    assert s["solvers"]["good"]["success_rate"] == 1.0
+    assert s["solvers"]["bad"]["success_rate"] == 0.5      # 2.0001 is within 1e-4 of 2.0, 1.01 is not
+    assert s["solvers"]["good"]["median_evals"] == 50
+
+
+def test_table2_rows_flag_bounds_and_mark_infeasible(tmp_path):
+    from studies.table2 import table2
+
+    rows = table2(tmp_path, solvers=("ipopt",), networks=("Z7", "Z1"), progress=False)
+    by = {r["network"]: r for r in rows}
+    z7, z1 = by["Z7"], by["Z1"]
+    assert z7["feasible"] and z7["J"] < 1
+    assert z7["bounds"]  # the optimum sits on the box: at least one element is flagged
+    for k, side in z7["bounds"].items():
+        assert side in ("lower", "upper")
+    assert not z1["feasible"] and z1["J"] is None       # never shown as an optimum
+    assert "infeasible" in (tmp_path / "table2.md").read_text()
+    assert z7["paper_values_in_model"]["values"] == TABLE2_SI["Z7"]
+    data = json.loads((tmp_path / "table2.json").read_text())
+    assert [d["network"] for d in data] == ["Z7", "Z1"]
+    assert set(data[0]) >= {"network", "values", "rms", "J", "solver"}

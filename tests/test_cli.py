@@ -1,0 +1,95 @@
+"""The hmdv commands end to end: JSON shapes, one-line errors with exit 2, no tracebacks."""
+import json
+
+import pytest
+
+from formulations.h2 import evaluate
+from formulations.networks import resolve
+from formulations.quartercar import QuarterCar
+from formulations.road import Road
+from studies.cli import main
+
+
+def run_json(capsys, *argv):
+    assert main([*argv, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_evaluate_json_has_exactly_the_documented_keys(capsys):
+    out = run_json(capsys, "evaluate", "--network", "Z7", "--values", "L1=1e-3,L2=2e-3,C1=0.2,C2=0.3,R=7e-4")
+    assert set(out) == {"network", "values", "speed_m_s", "noise_intensity", "stable", "rms"}
+    expected = evaluate(QuarterCar(resolve("Z7")), out["values"], Road(noise_intensity=out["noise_intensity"]))
+    assert out["stable"] is True
+    assert out["rms"]["DTL"] == pytest.approx(expected.DTL, rel=1e-12)
+
+
+def test_evaluate_passive_damping_and_overrides(capsys):
+    a = run_json(capsys, "evaluate", "--passive", "--damping", "1500", "--speed", "10", "--noise-intensity", "0.5")
+    b = evaluate(QuarterCar(None), {"c": 1500.0}, Road(speed_m_s=10, noise_intensity=0.5))
+    assert a["rms"]["BA"] == pytest.approx(b.BA, rel=1e-12)
+    c = run_json(capsys, "evaluate", "--passive", "--baseline-damping", "1500", "--speed", "10",
+                 "--noise-intensity", "0.5")
+    assert c["rms"] == a["rms"]
+
+
+def test_evaluate_reports_an_undamped_loop_as_not_stable(capsys):
+    out = run_json(capsys, "evaluate", "--netlist", "a-c:L1 c-b:C1", "--values", "L1=1e-3,C1=0.1")
+    assert out["stable"] is False and out["rms"] is None
+
+
+@pytest.mark.parametrize("argv", [
+    ["evaluate", "--network", "Z7", "--values", "L1=0,L2=1e-3,C1=0.1,C2=0.1,R=1"],
+    ["evaluate", "--network", "Z7", "--values", "L1=-1,L2=1e-3,C1=0.1,C2=0.1,R=1"],
+    ["evaluate", "--network", "Z7", "--values", "L1=nan,L2=1e-3,C1=0.1,C2=0.1,R=1"],
+    ["evaluate", "--netlist", "a-c:R c-b:L", "--values", "R=1"],
+    ["evaluate", "--network", "Z99"],
+    ["evaluate", "--netlist", "a-c:Q1 c-b:L1", "--values", "L1=1"],
+    ["evaluate", "--netlist", "a-c:R1 d-b:L1", "--values", "R1=1,L1=1"],
+    ["evaluate", "--passive", "--damping", "-5"],
+    ["optimize", "--network", "Z7", "--budget", "0"],
+    ["bench", "--networks", "Z7", "--solvers", "nosuch"],
+])
+def test_bad_input_is_one_line_and_exit_2(capsys, argv):
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own validation
+        code = exc.code
+    assert code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err and "Traceback" not in "\n".join(err)
+    assert err[-1].startswith("hmdv") or err[-1].startswith("usage")
+
+
+def test_optimize_json_has_exactly_the_documented_keys(capsys):
+    out = run_json(capsys, "optimize", "--network", "Z7", "--solver", "ipopt")
+    assert set(out) == {"network", "solver", "seed", "values", "rms", "baseline_rms", "J", "feasible",
+                        "n_evals", "wall_s", "status"}
+    assert out["feasible"] and out["J"] < 1
+    # J is the model's own DTL ratio at the returned values
+    model = evaluate(QuarterCar(resolve("Z7")), out["values"])
+    assert out["J"] == pytest.approx(model.DTL / out["baseline_rms"]["DTL"], rel=1e-9)
+    assert model.BA <= out["baseline_rms"]["BA"] * (1 + 1e-9)
+
+
+def test_calibrate_json_shape_and_defaults_are_the_fit(capsys):
+    from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
+    from formulations.road import DEFAULT_NOISE_INTENSITY
+
+    out = run_json(capsys, "calibrate")
+    assert set(out) == {"damping_Ns_per_m", "noise_intensity", "rows"}
+    assert [r["speed_m_s"] for r in out["rows"]] == [10.0, 20.0, 30.0]
+    assert {"BA", "SWS", "DTL"} == set(out["rows"][0]["paper"]) == set(out["rows"][0]["model"])
+    # the documented defaults are the calibration result (to the digits they are written with)
+    assert out["damping_Ns_per_m"] == pytest.approx(DEFAULT_BASELINE_DAMPING_NS_PER_M, abs=0.05)
+    assert out["noise_intensity"] == pytest.approx(DEFAULT_NOISE_INTENSITY, abs=5e-5)
+
+
+def test_every_command_has_help(capsys):
+    from studies.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    for name in sub.choices:
+        with pytest.raises(SystemExit) as exc:
+            main([name, "--help"])
+        assert exc.value.code == 0
+    capsys.readouterr()
