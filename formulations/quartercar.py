@@ -128,16 +128,10 @@ class QuarterCar:
 
 
 def make_quarter_car(network: "Netlist | str | None") -> QuarterCar:
+    """QuarterCar from a netlist, its text, or None for the damper Z0."""
     if isinstance(network, str):
         network = Netlist.parse(network)
     return QuarterCar(network)
 
 
-def check_params(model: QuarterCar, params: dict) -> dict:
-    """Validated float parameters for the model, or :class:`NetlistError`."""
-    if model.network is not None:
-        return model.network.check_values(params)
-    return Netlist.parse("a-b:R").check_values({"R": params.get("c")}) and {"c": float(params["c"])}
-
-
-__all__ = ["QuarterCar", "OUTPUTS", "make_quarter_car", "check_params", "NetlistError"]
+__all__ = ["QuarterCar", "OUTPUTS", "make_quarter_car", "NetlistError"]
