@@ -1,0 +1,223 @@
+"""``hmdv bench-eval``: time one RMS evaluation along five routes, side by side.
+
+Every route starts from the parameter values and ends with the three RMS values
+(BA, SWS, DTL), so each includes building the state space from the parameters:
+
+* ``numpy``: :func:`formulations.h2.evaluate` (stability test, Bartels-Stewart, the
+  numpy path's refinement where it needs it);
+* ``casadi_value``: :func:`formulations.h2_casadi.rms_function`, called through a CasADi
+  buffer (:class:`formulations.h2_casadi.BufferedFunction`, no per-call conversion);
+* ``casadi_value_grad``: the same graph returning the RMS, the scalar objective
+  ``f = sum_i log10 RMS_i`` and its exact gradient (one reverse sweep), as an
+  optimiser asks for them; the text output also shows the full 3 x n Jacobian;
+* ``python_control``: ``control.ss(A, B, C, 0)`` built once per evaluation from our
+  numpy ``A, B, C``, then ``control.norm(sys[i, 0], 2)`` for the three outputs: three
+  SISO calls, because one MIMO call returns sqrt(trace C P C^T), not the three RMS
+  (each call computes the poles, a Lyapunov solve and eig(P); without slycot python-control
+  uses scipy). Its MIMO time is shown in the text output for reference;
+* ``scipy_lyapunov``: ``scipy.linalg.solve_continuous_lyapunov`` once, no stability
+  test, no refinement.
+
+The evaluations cycle through a fixed set of 16 distinct nearby points (the factorization
+cache of the CasADi linear solver would otherwise make repeated identical calls nearly
+free), and the routes take turns in batches of 16 calls so that load changes on a shared
+machine hit them alike.
+"""
+from __future__ import annotations
+
+import statistics
+import time
+import warnings
+
+import numpy as np
+
+from studies.cli import UsageError, emit
+
+DEFAULT_NETLIST = "a-c:C1 a-d:R c-b:L1 d-b:C2 c-d:L2"
+#: an interior point for netlists without preset values, by element kind (SI)
+GENERIC_VALUES = {"R": 700.0, "L": 1e-3, "C": 0.3}
+METHODS = ("numpy", "casadi_value", "casadi_value_grad", "python_control", "scipy_lyapunov")
+POINTS = 16
+
+
+def register(sub):
+    p = sub.add_parser("bench-eval", help="time numpy, CasADi, python-control and scipy RMS evaluations",
+                       description=__doc__.splitlines()[0].split(": ", 1)[1])
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--network", metavar="NAME", help="preset bridge network Z1..Z9 (at its Table 2 values)")
+    group.add_argument("--netlist", metavar="TEXT", help=f'netlist (default "{DEFAULT_NETLIST}")')
+    p.add_argument("--values", metavar="NAME=V,...", help="element values in SI (default: Table 2 or a generic point)")
+    p.add_argument("--repeat", type=int, default=200, metavar="N", help="timed evaluations per route (default 200)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def _netlist_and_values(args):
+    from formulations.netlist import Netlist
+    from studies.options import parse_values
+
+    preset_name = None
+    if args.network is not None:
+        try:
+            from formulations.networks import resolve
+        except ModuleNotFoundError as exc:
+            if exc.name != "formulations.networks":
+                raise
+            raise UsageError("--network needs formulations.networks, which is not available; use --netlist") from None
+        net, preset_name = resolve(args.network), args.network
+    else:
+        net = Netlist.parse(args.netlist or DEFAULT_NETLIST)
+        preset_name = _preset_of(net.text())
+    values = parse_values(args.values)
+    if not values:
+        values = _table2(preset_name) or {n: GENERIC_VALUES[n[0]] for n in net.names}
+    return net, net.check_values(values)
+
+
+def _preset_of(text):
+    try:
+        from formulations.networks import PRESETS
+    except ModuleNotFoundError:
+        return None
+    return next((name for name, t in PRESETS.items() if t == text), None)
+
+
+def _table2(name):
+    if name is None:
+        return None
+    try:
+        from formulations.paper import TABLE2_SI
+    except ModuleNotFoundError:
+        return None
+    return dict(TABLE2_SI[name]) if name in TABLE2_SI else None
+
+
+def _points(model, center, vehicle, road):
+    """POINTS distinct stable points within +-20 % (log) of ``center``, the centre first."""
+    from formulations.h2 import NotStable, evaluate
+
+    rng = np.random.default_rng(2024)
+    names = model.parameter_names
+    base = np.array([center[n] for n in names])
+    out, tries = [], 0
+    while len(out) < POINTS and tries < 50 * POINTS:
+        p = base if tries == 0 else base * np.exp(rng.uniform(-0.2, 0.2, base.size))
+        tries += 1
+        try:
+            evaluate(model, dict(zip(names, p)), road, vehicle)
+        except NotStable:
+            continue
+        out.append(p)
+    if not out:
+        raise UsageError("the loop is not stable at (or near) these element values")
+    return out
+
+
+def _medians_us(routes: dict, points, repeat: int) -> dict:
+    """Median wall time per call of each route over ``repeat`` calls.
+
+    The routes take turns in batches of one call per point, so a change in machine load
+    affects them alike while each batch runs warm; within a batch every call is at a new
+    point (more points than the CasADi factorization cache holds).
+    """
+    for fn in routes.values():
+        fn(points[0])                               # warm-up (and first-call allocations)
+    times = {name: [] for name in routes}
+    while len(next(iter(times.values()))) < repeat:
+        batch = points[:repeat - len(next(iter(times.values())))]
+        for name, fn in routes.items():
+            for p in batch:
+                t0 = time.perf_counter()
+                fn(p)
+                times[name].append(time.perf_counter() - t0)
+    return {name: 1e6 * statistics.median(t) for name, t in times.items()}
+
+
+def run(args) -> int:
+    import control
+    from scipy import linalg
+
+    from formulations import h2_casadi
+    from formulations.h2 import evaluate
+    from formulations.quartercar import QuarterCar
+    from formulations.road import Road
+    from formulations.vehicle import Vehicle
+
+    if args.repeat < 1:
+        raise UsageError("--repeat must be at least 1")
+    net, center = _netlist_and_values(args)
+    model, vehicle, road = QuarterCar(net), Vehicle(), Road()
+    names = model.parameter_names
+    points = _points(model, center, vehicle, road)
+    q = road.noise_intensity
+
+    def numpy_path(p):
+        return evaluate(model, dict(zip(names, p)), road, vehicle)
+
+    def state_space(p):
+        return model.state_space(vehicle, dict(zip(names, p)), road.decay_per_s, road.gain)
+
+    def python_control(p):
+        A, B, C = state_space(p)
+        sys = control.ss(A, B, C, np.zeros((3, 1)))
+        return [np.sqrt(q) * control.norm(sys[i, 0], 2) for i in range(3)]
+
+    def python_control_mimo(p):
+        A, B, C = state_space(p)
+        return np.sqrt(q) * control.norm(control.ss(A, B, C, np.zeros((3, 1))), 2)
+
+    def scipy_lyapunov(p):
+        A, B, C = state_space(p)
+        P = linalg.solve_continuous_lyapunov(A, -B @ B.T)
+        return np.sqrt(q * np.einsum("ij,jk,ik->i", C, P, C))
+
+    t0 = time.perf_counter()
+    value = h2_casadi.BufferedFunction(h2_casadi.rms_function(model, vehicle, road))
+    value_grad = h2_casadi.BufferedFunction(h2_casadi.log_objective_function(model, vehicle, road))
+    value_jac = h2_casadi.BufferedFunction(h2_casadi.rms_jacobian_function(model, vehicle, road))
+    build_s = time.perf_counter() - t0
+    plain_call = h2_casadi.rms_function(model, vehicle, road)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        routes = {
+            "numpy": numpy_path,
+            "casadi_value": value,
+            "casadi_value_grad": value_grad,
+            "python_control": python_control,
+            "scipy_lyapunov": scipy_lyapunov,
+        }
+        extra_routes = {
+            "casadi value+jacobian (3 x n)": value_jac,
+            "casadi value, plain Function call": lambda p: plain_call(p),
+            "python-control, one MIMO norm": python_control_mimo,
+        }
+        timed = _medians_us({**routes, **extra_routes}, points, args.repeat)
+        median = {name: timed[name] for name in routes}
+        extra = {name: timed[name] for name in extra_routes}
+        reference = np.array([numpy_path(p).as_dict()[k] for p in points for k in ("BA", "SWS", "DTL")])
+        others = {
+            "casadi_value": np.concatenate([value(p).ravel().copy() for p in points]),
+            "python_control": np.concatenate([python_control(p) for p in points]),
+            "scipy_lyapunov": np.concatenate([scipy_lyapunov(p) for p in points]),
+        }
+    ratio = median["python_control"] / median["casadi_value"]
+    payload = {"median_us": median, "ratio_python_control_over_casadi_value": ratio}
+
+    lines = [f"netlist {net.text()}  ({len(points)} points near {', '.join(f'{n}={center[n]:g}' for n in names)};"
+             f" {args.repeat} timed calls per route; CasADi graphs built in {build_s:.2f} s)",
+             f"{'route':<36} {'median us':>10} {'x casadi_value':>15}"]
+    for name in METHODS:
+        lines.append(f"{name:<36} {median[name]:>10.1f} {median[name] / median['casadi_value']:>15.2f}")
+    for name, us in extra.items():
+        lines.append(f"{'  ' + name:<36} {us:>10.1f} {us / median['casadi_value']:>15.2f}")
+    lines.append(f"python_control / casadi_value = {ratio:.1f}; casadi_value_grad / casadi_value = "
+                 f"{median['casadi_value_grad'] / median['casadi_value']:.2f}")
+    lines.append("max relative difference to the numpy path over the points: " + ", ".join(
+        f"{k} {np.max(np.abs(v / reference - 1)):.1e}" for k, v in others.items()))
+    infinite = int(np.sum(~np.isfinite(others["python_control"])))
+    if infinite:
+        lines.append(f"  python-control returned inf for {infinite} of {reference.size} values: it calls every "
+                     "pole with |Re| <= 1e-8 (np.isclose) marginally stable")
+    emit(args, payload, "\n".join(lines))
+    return 0
