@@ -1,0 +1,211 @@
+"""Comfort against tyre load: the bi-objective version of the Table 2 problem.
+
+The paper minimises the dynamic tyre load alone. Here both RMS body acceleration
+(BA, m/s^2) and RMS dynamic tyre load (DTL, N) are minimised, subject to the
+working-space limit SWS <= SWS_pas of the conventional suspension Z0 and the element
+box of :class:`formulations.table2.Table2`:
+
+    min (BA / BA_pas, DTL / DTL_pas)   s.t.  SWS / SWS_pas - 1 <= 0,   lower <= x <= upper,
+
+in the log10 element values ``x`` (the Table 2 decision vector). The paper's
+``DTL <= DTL_pas`` constraint is dropped: the front runs on into the region where a
+network buys body acceleration with tyre load.
+
+Two scalarisations (everything is reused from :class:`~formulations.table2.Table2`:
+bounds, element values, numpy RMS, baseline, and its CasADi expressions):
+
+* :meth:`ParetoProblem.epsilon` -- epsilon-constraint: ``min DTL / DTL_pas`` s.t.
+  ``(BA - eps) / BA_pas <= 0`` and the SWS limit. With ``eps = BA_pas`` it is the
+  paper's Table 2 problem (whose third constraint DTL <= DTL_pas is then inactive
+  wherever a network improves on Z0);
+* :meth:`ParetoProblem.anchor` -- one objective alone under the SWS limit (the two
+  ends of the front).
+
+The conventional suspension is the same problem in the single variable log10 c of the
+damper (:func:`pareto_problem` with ``network=None``; default range 10 .. 1e5 N s/m).
+
+Nothing here knows about solvers: :mod:`studies.pareto` puts these behind the solver
+interface.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .quartercar import OUTPUTS, QuarterCar
+from .road import Road
+from .table2 import CONSTRAINTS as TABLE2_CONSTRAINTS
+from .table2 import Table2
+
+OBJECTIVES = ("BA", "DTL")
+#: damper range of the conventional front in N s/m (the box of log10 c)
+PASSIVE_RANGE_NS_PER_M = (10.0, 1e5)
+
+
+@dataclass(frozen=True)
+class ParetoProblem:
+    """``min (BA, DTL)`` normalised by Z0, s.t. SWS <= SWS_pas, over the Table 2 box.
+
+    Examples
+    --------
+    >>> p = pareto_problem("Z7")
+    >>> p.names
+    ('C1', 'R', 'L1', 'C2', 'L2')
+    >>> pareto_problem(None).names
+    ('c',)
+    """
+
+    table2: Table2
+    label: str = ""
+
+    # -- delegated to Table2 -------------------------------------------------------------
+    @property
+    def names(self) -> tuple[str, ...]:
+        return self.table2.names
+
+    @property
+    def lower(self) -> np.ndarray:
+        return self.table2.lower_log10
+
+    @property
+    def upper(self) -> np.ndarray:
+        return self.table2.upper_log10
+
+    @property
+    def passive(self) -> bool:
+        return self.table2.model.network is None
+
+    def baseline(self) -> dict:
+        return self.table2.baseline()
+
+    def values(self, x) -> dict:
+        return self.table2.values(x)
+
+    def rms(self, x) -> dict | None:
+        return self.table2.rms(x)
+
+    # -- the bi-objective problem ----------------------------------------------------------
+    def ratios(self, rms: dict) -> dict:
+        base = self.baseline()
+        return {k: float(rms[k] / base[k]) for k in OUTPUTS}
+
+    def objectives(self, rms: dict) -> np.ndarray:
+        """(BA / BA_pas, DTL / DTL_pas)."""
+        r = self.ratios(rms)
+        return np.array([r[k] for k in OBJECTIVES])
+
+    def constraints(self, rms: dict) -> np.ndarray:
+        """[SWS / SWS_pas - 1] (<= 0 feasible)."""
+        return np.array([self.ratios(rms)["SWS"] - 1.0])
+
+    def evaluate(self, x) -> tuple[np.ndarray, np.ndarray] | None:
+        """(objectives, constraints) at x, or None where the loop is not stable."""
+        rms = self.rms(x)
+        if rms is None:
+            return None
+        return self.objectives(rms), self.constraints(rms)
+
+    def feasible(self, x, tol: float = 0.0) -> bool:
+        """Stable, inside the box and SWS <= SWS_pas (1 + tol)."""
+        x = np.asarray(x, dtype=float)
+        if np.any(x < self.lower) or np.any(x > self.upper):
+            return False
+        out = self.evaluate(x)
+        return out is not None and bool(np.all(out[1] <= tol))
+
+    def casadi_ratios(self):
+        """(x, {BA, SWS, DTL: ratio to Z0}) as CasADi expressions, from :meth:`Table2.casadi_nlp`."""
+        x, j, g = self.table2.casadi_nlp()
+        idx = {k: i for i, k in enumerate(TABLE2_CONSTRAINTS)}
+        return x, {"BA": g[idx["BA"]] + 1.0, "SWS": g[idx["SWS"]] + 1.0, "DTL": j}
+
+    # -- scalarisations --------------------------------------------------------------------
+    def epsilon(self, eps_BA: float) -> "Scalarised":
+        """min DTL s.t. BA <= eps_BA (m/s^2), SWS <= SWS_pas."""
+        if not (math.isfinite(eps_BA) and eps_BA > 0):
+            raise ValueError(f"the BA bound must be positive and finite, got {eps_BA}")
+        return Scalarised(self, "DTL", float(eps_BA))
+
+    def anchor(self, objective: str) -> "Scalarised":
+        """min one objective ("BA" or "DTL") s.t. SWS <= SWS_pas."""
+        if objective not in OBJECTIVES:
+            raise ValueError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+        return Scalarised(self, objective, None)
+
+
+@dataclass(frozen=True)
+class Scalarised:
+    """``min objective / base`` s.t. [``(BA - eps_BA) / BA_pas <= 0``,] ``SWS / SWS_pas - 1 <= 0``."""
+
+    problem: ParetoProblem
+    objective: str = "DTL"
+    eps_BA: float | None = None
+
+    @property
+    def constraint_names(self) -> tuple[str, ...]:
+        return ("SWS",) if self.eps_BA is None else ("BA<=eps", "SWS")
+
+    @property
+    def tag(self) -> str:
+        return f"min {self.objective}" + ("" if self.eps_BA is None else f" BA<={self.eps_BA:.6g}")
+
+    def objective_and_constraints(self, rms: dict) -> tuple[float, np.ndarray]:
+        r = self.problem.ratios(rms)
+        g = [r["SWS"] - 1.0]
+        if self.eps_BA is not None:
+            g.insert(0, r["BA"] - self.eps_BA / self.problem.baseline()["BA"])
+        return r[self.objective], np.array(g)
+
+    def casadi_nlp(self):
+        """(x, f, g) in the log10 variables, built on the Table 2 expressions."""
+        import casadi as cs
+
+        x, r = self.problem.casadi_ratios()
+        g = [r["SWS"] - 1.0]
+        if self.eps_BA is not None:
+            g.insert(0, r["BA"] - self.eps_BA / self.problem.baseline()["BA"])
+        return x, r[self.objective], cs.vertcat(*g)
+
+
+def pareto_problem(network: str | None, speed_m_s: float = 20.0, noise_intensity: float | None = None,
+                   baseline_damping: float | None = None, passive_range=PASSIVE_RANGE_NS_PER_M,
+                   **table2_kwargs) -> ParetoProblem:
+    """The problem for a preset name, a netlist text, or ``None`` (the damper c of Z0).
+
+    Raises ValueError with one line on a bad speed, range or network.
+    """
+    if not (math.isfinite(speed_m_s) and speed_m_s > 0):
+        raise ValueError(f"speed must be positive and finite, got {speed_m_s}")
+    road = Road(speed_m_s=speed_m_s) if noise_intensity is None else Road(speed_m_s=speed_m_s,
+                                                                           noise_intensity=noise_intensity)
+    kwargs = dict(table2_kwargs, road=road)
+    if baseline_damping is not None:
+        kwargs["baseline_damping_Ns_per_m"] = float(baseline_damping)
+    if network is None:
+        lo, hi = (float(v) for v in passive_range)
+        if not (0 < lo < hi and math.isfinite(hi)):
+            raise ValueError(f"damper range must be 0 < low < high, got {passive_range}")
+        return ParetoProblem(Table2(QuarterCar(None), lower_si=lo, upper_si={"c": hi}, **kwargs), "Z0")
+    from .networks import resolve
+
+    return ParetoProblem(Table2(QuarterCar(resolve(network)), **kwargs), network)
+
+
+def nondominated(points) -> np.ndarray:
+    """Boolean mask of the rows of ``points`` (n x 2, minimised) that no other row dominates.
+
+    Duplicates keep their first occurrence only.
+
+    >>> nondominated([[1, 3], [2, 2], [2, 3], [3, 1], [1, 3]]).tolist()
+    [True, True, False, True, False]
+    """
+    P = np.asarray(points, dtype=float).reshape(-1, 2)
+    keep = np.zeros(len(P), dtype=bool)
+    best = np.inf
+    # sort by first objective, then second; sweep keeping strict improvements in the second
+    for i in np.lexsort((P[:, 1], P[:, 0])):
+        if np.all(np.isfinite(P[i])) and P[i, 1] < best:
+            keep[i], best = True, P[i, 1]
+    return keep
