@@ -12,7 +12,7 @@ from .road import Road
 from .vehicle import Vehicle
 
 _EPS = np.finfo(float).eps
-#: Below Re(lambda) = -TRUSTED_EPS ||A||_1 for every eigenvalue, one Lyapunov solve is accurate.
+#: Below Re(lambda) = -TRUSTED_EPS ||A||_1 for every eigenvalue, one solve and one refinement step suffice.
 TRUSTED_EPS = 1e4 * _EPS
 #: Otherwise the solution is refined (residuals in extended precision) and accepted only if the
 #: output variances settle to this relative change: a lightly damped loop whose Lyapunov
@@ -58,10 +58,10 @@ def gramian(A: np.ndarray, B: np.ndarray) -> np.ndarray:
 def output_variances(A, B, C) -> np.ndarray:
     """Unit-intensity output variances diag(C P C^T); raises :class:`NotStable` where there are none.
 
-    A loop whose eigenvalues all lie well inside the left half-plane for its matrix scale
-    takes one solve. Otherwise the Gramian is refined with residuals in extended precision
-    and the variances must settle (relative change <= SETTLE_RTOL); an undamped or
-    numerically undamped loop does not settle.
+    The Gramian is refined with residuals in extended precision: once where every eigenvalue
+    lies well inside the left half-plane for the matrix scale, up to REFINE_STEPS times
+    otherwise, and then the variances must settle (relative change <= SETTLE_RTOL); an
+    undamped or numerically undamped loop does not settle.
     """
     if not np.all(np.isfinite(A)):
         raise NotStable("the state matrix is not finite")
@@ -72,20 +72,21 @@ def output_variances(A, B, C) -> np.ndarray:
     Q = B @ B.T
     P = _lyap(A, Q)
     var = np.einsum("ij,jk,ik->i", C, P, C)
-    if abscissa >= -TRUSTED_EPS * scale:
-        Al, Ql = A.astype(np.longdouble), Q.astype(np.longdouble)
-        change = np.inf
-        for _ in range(REFINE_STEPS):
-            Pl = P.astype(np.longdouble)
-            P = P + _lyap(A, (Al @ Pl + Pl @ Al.T + Ql).astype(float))
-            new = np.einsum("ij,jk,ik->i", C, P, C)
-            change = np.max(np.abs(new - var) / np.abs(new))
-            var = new
-            if change <= 1e-3 * SETTLE_RTOL:
-                break
-        if not change <= SETTLE_RTOL:
-            raise NotStable("the loop is undamped or so lightly damped that its RMS cannot be "
-                            "resolved in double precision: treated as not stable")
+    trusted = abscissa < -TRUSTED_EPS * scale
+    Al, Ql = A.astype(np.longdouble), Q.astype(np.longdouble)
+    change = np.inf
+    # one refinement step even in the trusted band: a single solve can be 1e-6 off there
+    for _ in range(1 if trusted else REFINE_STEPS):
+        Pl = P.astype(np.longdouble)
+        P = P + _lyap(A, (Al @ Pl + Pl @ Al.T + Ql).astype(float))
+        new = np.einsum("ij,jk,ik->i", C, P, C)
+        change = np.max(np.abs(new - var) / np.abs(new))
+        var = new
+        if change <= 1e-3 * SETTLE_RTOL:
+            break
+    if not trusted and not change <= SETTLE_RTOL:
+        raise NotStable("the loop is undamped or so lightly damped that its RMS cannot be "
+                        "resolved in double precision: treated as not stable")
     if np.any(~np.isfinite(var)) or np.any(var <= 0):
         raise NotStable("the Lyapunov solution is not positive: the loop is not stable")
     return var

@@ -18,9 +18,7 @@ COMMANDS = (
 )
 
 
-class UsageError(Exception):
-    """Bad input from the user: reported in one line, exit status 2."""
-
+from studies.options import UsageError  # defined there so `python -m studies.cli` sees one class
 
 def _user_errors():
     from formulations.circuit import CircuitError

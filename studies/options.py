@@ -6,6 +6,10 @@ import math
 from formulations.road import DEFAULT_NOISE_INTENSITY, Road
 
 
+class UsageError(Exception):
+    """Bad input from the user: reported in one line, exit status 2."""
+
+
 def parse_values(text: str | None) -> dict[str, float]:
     """``"L1=1e-3,C1=0.2"`` -> {"L1": 0.001, "C1": 0.2}; raises ValueError with one line."""
     if text is None:
