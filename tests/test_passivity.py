@@ -1,0 +1,348 @@
+"""Positive-real verdicts: exact helpers, passive RLC networks across the SI box,
+functions that must be rejected, badly scaled coefficients, the CLI and speed."""
+from __future__ import annotations
+
+import json
+import time
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from formulations.netlist import Netlist
+from formulations.passivity import check_coefficients, check_netlist, verdict_for_values
+from formulations.passivity.rational import S, Admittance, even_part_in_x, exact, is_hurwitz, roots_in_open_interval
+from studies.cli import main
+
+from exact_reference import hurwitz as reference_hurwitz
+
+BOX = {"R": (1e-9, 1000.0), "L": (1e-9, 0.8), "C": (1e-9, 0.8)}
+Z7 = "a-c:C1 a-d:R c-b:L1 d-b:C2 c-d:L2"
+BRIDGES = ("a-c:C1 a-d:C2 c-b:L1 d-b:L2 c-d:R", "a-c:C1 a-d:L2 c-b:L1 d-b:C2 c-d:R",
+           "a-c:C1 a-d:C2 c-b:L2 d-b:R c-d:L1", Z7, "a-c:C1 a-d:R c-b:L1 d-b:L2 c-d:C2")
+
+
+def _random_netlist(rng, max_elements=6) -> Netlist:
+    while True:
+        nodes = ["a", "b"] + [f"n{i}" for i in range(int(rng.integers(1, 3)))]
+        counts, edges = {"R": 0, "L": 0, "C": 0}, []
+        for _ in range(int(rng.integers(2, max_elements + 1))):
+            p, q = rng.choice(len(nodes), 2, replace=False)
+            kind = "RLC"[int(rng.integers(3))]
+            counts[kind] += 1
+            edges.append(f"{nodes[p]}-{nodes[q]}:{kind}{counts[kind]}")
+        try:
+            return Netlist.parse(" ".join(edges))
+        except ValueError:
+            continue
+
+
+def _random_values(rng, net) -> dict:
+    return {n: float(np.exp(rng.uniform(*np.log(BOX[n[0]])))) for n in net.names}
+
+
+def _assert_pr(verdict):
+    m = verdict["methods"]
+    assert verdict["positive_real"], verdict["reason"]
+    assert verdict["agree"]
+    assert m["kyp"]["feasible"] and m["algebraic"]["ok"] and m["sweep"]["ok"]
+    assert m["kyp"]["status"] in ("optimal", "no states")
+
+
+def _assert_rejected(verdict, *, all_methods=True):
+    m = verdict["methods"]
+    assert not verdict["positive_real"], verdict["reason"]
+    assert not m["algebraic"]["ok"]
+    if all_methods:  # each method finds the defect on its own
+        assert not m["kyp"]["feasible"] and not m["sweep"]["ok"], verdict["reason"]
+        assert verdict["agree"]
+
+
+def _coefficients(net: Netlist, values: dict, flip=()):
+    """Exact coefficients of the symbolic admittance at ``values``; names in ``flip`` get -value."""
+    num, den, s, symbols = net.symbolic_admittance()
+    sub = {symbols[k]: (-1 if k in flip else 1) * exact(v) for k, v in values.items()}
+    return [sp.Poly(e.subs(sub), s).all_coeffs() for e in (num, den)]
+
+
+# -- exact helpers --------------------------------------------------------------------------
+
+@pytest.mark.parametrize("coeffs", [[1, 3, 3, 1], [1, 0, 1], [1, 1, 1, 1], [1, 2, 3, 4, 5], [1, 5, 10, 10, 5, 1],
+                                    [2, 1, 7, 3, 6], [1, -1], [1e-45, 1e-30, 1e-15, 1]])
+def test_routh_matches_reference(coeffs):
+    p = sp.Poly([exact(c) for c in coeffs], S, domain=sp.QQ)
+    assert is_hurwitz(p) == reference_hurwitz(p)
+
+
+def test_even_part_and_sturm_count():
+    # N D(-s) = (s + 1)(-s + 2) = -s^2 + s + 2 -> Re at jw = w^2 + 2 -> E(x) = x + 2
+    p = sp.Poly((S + 1) * (-S + 2), S, domain=sp.QQ)
+    assert even_part_in_x(p).all_coeffs() == [1, 2]
+    q = sp.Poly((S - 1) * (S - 2) * (S + 3), S, domain=sp.QQ)
+    assert roots_in_open_interval(q, 0, None) == 2
+    assert roots_in_open_interval(q, 1, 2) == 0
+
+
+def test_exact_reads_decimals_and_fractions():
+    assert exact(0.1) == sp.Rational(1, 10)
+    assert exact("1e-45") == sp.Rational(1, 10**45)
+    assert exact("3/4") == sp.Rational(3, 4)
+    with pytest.raises(ValueError):
+        exact("x")
+    with pytest.raises(ValueError):
+        exact("inf")
+
+
+def test_exact_nodal_analysis_matches_symbolic_and_numeric():
+    net = Netlist.parse(Z7)
+    values = {"C1": 0.1931, "C2": 0.6447, "R": 615.0, "L1": 1e-3, "L2": 1e-3}
+    y = Admittance.from_netlist(net, values)
+    num, den = _coefficients(net, values)
+    ref = Admittance.from_coefficients(num, den)
+    assert (y.num * ref.den - ref.num * y.den).is_zero
+    s = 1j * np.logspace(-1, 4, 7)
+    exact_y = np.polyval([float(c) for c in y.num.all_coeffs()], s) / np.polyval([float(c) for c in y.den.all_coeffs()], s)
+    np.testing.assert_allclose(exact_y, net.admittance(values, s), rtol=1e-9)
+
+
+def test_common_factor_is_cancelled_exactly():
+    # (s + 1)(s + 2) / ((s + 1)(s + 3)) = (s + 2)/(s + 3)
+    v = check_coefficients([1, 3, 2], [1, 4, 3])
+    assert v["admittance"] == {"num": [1.0, 2.0], "den": [1.0, 3.0]}
+    _assert_pr(v)
+
+
+# -- passive networks ----------------------------------------------------------------------
+
+def test_random_rlc_netlists_across_the_box_are_positive_real():
+    rng = np.random.default_rng(2024)
+    for _ in range(40):
+        net = _random_netlist(rng)
+        _assert_pr(check_netlist(net, _random_values(rng, net)))
+
+
+@pytest.mark.parametrize("text", BRIDGES)
+def test_bridges_at_random_box_values_and_corners(text):
+    net = Netlist.parse(text)
+    rng = np.random.default_rng(7)
+    cases = [_random_values(rng, net) for _ in range(4)]
+    for _ in range(3):  # random corners of the box
+        cases.append({n: BOX[n[0]][int(rng.integers(2))] for n in net.names})
+    for values in cases:
+        _assert_pr(check_netlist(net, values))
+
+
+def test_all_elements_at_1e9_coefficients_span_1e_45():
+    net = Netlist.parse(Z7)
+    values = dict.fromkeys(net.names, 1e-9)
+    num, den = _coefficients(net, values)
+    assert min(abs(c) for c in den if c) == sp.Rational(1, 10**45)
+    _assert_pr(check_netlist(net, values))
+    _assert_pr(check_coefficients(num, den))  # the same function given by its raw coefficients
+    _assert_pr(check_coefficients([repr(float(c)) for c in num], [repr(float(c)) for c in den]))
+
+
+def test_lossless_lc_is_positive_real_but_not_strictly():
+    v = check_netlist(Netlist.parse("a-b:L1 a-c:C1 c-b:L2"), {"L1": 0.1, "C1": 0.01, "L2": 0.3})
+    _assert_pr(v)
+    assert not v["strictly"] and "not strictly" in v["reason"]
+    assert v["methods"]["algebraic"]["min_even_poly"] == 0.0
+    # Foster form s/(s^2+1) + 1/s given as coefficients: (2 s^2 + 1) / (s^3 + s)
+    v = check_coefficients([2, 0, 1], [1, 0, 1, 0])
+    _assert_pr(v)
+    assert not v["strictly"]
+
+
+def test_strict_margin_matches_minimum_real_part():
+    # Y = (s + 2)/(s + 1): Re Y(jw) = (2 + w^2)/(1 + w^2), min 1 at w -> inf, peak |Y| = 2
+    v = check_coefficients([1, 2], [1, 1])
+    _assert_pr(v)
+    assert v["strictly"]
+    assert v["methods"]["algebraic"]["min_even_poly"] == pytest.approx(1.0)
+    assert v["methods"]["kyp"]["margin"] * v["methods"]["kyp"]["gain_scale"] == pytest.approx(1.0, rel=1e-5)
+    assert v["methods"]["sweep"]["min_re"] == pytest.approx(1.0, rel=1e-5)
+
+
+def test_verdict_for_values_accepts_preset_names_and_text():
+    values = {"C1": 0.1931, "C2": 0.6447, "R": 615.0, "L1": 1e-3, "L2": 1e-3}
+    by_name, by_text = verdict_for_values("Z7", values), verdict_for_values(Z7, values)
+    assert by_name["positive_real"] and by_text["positive_real"]
+    assert by_name["margin"] == pytest.approx(by_text["margin"], abs=1e-7)
+    json.dumps(by_name)  # plain JSON types only
+
+
+def test_floating_subnetwork_is_ignored():
+    # n0-n1 carries R1, L1 connected to nothing else: no current, singular nodal matrix
+    _assert_pr(check_netlist(Netlist.parse("n0-n1:R1 n1-n0:L1 b-a:L2"), {"R1": 1.0, "L1": 1e-3, "L2": 0.3}))
+
+
+# -- functions that must be rejected ---------------------------------------------------------
+
+def test_rhp_pole():
+    _assert_rejected(check_coefficients([1], [1, -1]))
+    # Y = 2 + 1/(s - 1): Re Y(jw) = 2 - 1/(1 + w^2) >= 1 everywhere, yet the pole s = 1 is in the RHP
+    v = check_coefficients([2, -1], [1, -1])
+    _assert_rejected(v, all_methods=False)
+    assert not v["methods"]["kyp"]["feasible"] and not v["methods"]["sweep"]["ok"]
+    assert "right half-plane" in v["methods"]["algebraic"]["reason"]
+
+
+def test_rhp_zero():
+    _assert_rejected(check_coefficients([1, -1], [1, 1]))
+
+
+def test_negative_resistor_in_a_bridge():
+    net = Netlist.parse(Z7)
+    for values in ({"C1": 0.1931, "C2": 0.6447, "R": 615.0, "L1": 1e-3, "L2": 1e-3},
+                   {"C1": 0.8, "C2": 1e-9, "R": 1000.0, "L1": 1e-9, "L2": 0.8},
+                   dict.fromkeys(net.names, 1e-9)):
+        _assert_rejected(check_coefficients(*_coefficients(net, values, flip=("R",))))
+
+
+def test_imaginary_axis_poles_with_negative_residue():
+    # 1 - 2s/(s^2 + 1): Re Y(jw) = 1, but residue -1 at s = +-j
+    v = check_coefficients([1, -2, 1], [1, 0, 1])
+    _assert_rejected(v)
+    assert "residue" in v["methods"]["algebraic"]["reason"]
+    _assert_rejected(check_coefficients([1, -1], [1, 0]))  # 1 - 1/s
+    _assert_rejected(check_coefficients([-1e-3, 1], [1]))  # 1 - 1e-3 s: pole at infinity
+    _assert_rejected(check_coefficients([1], [1, 0, 0]))  # double pole at s = 0
+
+
+@pytest.mark.parametrize("w0, gain", [(1.0, 1.0), (1e9, 1e-12), (1e-6, 1e3)])
+def test_positive_real_except_in_a_narrow_band(w0, gain):
+    # 1 - 1.001 * bandpass: Re Y(jw) < 0 only for |w/w0 - 1| < ~3e-5
+    z, g = 1e-3, 1.001
+    num = [gain, gain * 2 * z * w0 * (1 - g), gain * w0**2]
+    den = [1, 2 * z * w0, w0**2]
+    v = check_coefficients([repr(c) for c in num], [repr(c) for c in den])
+    _assert_rejected(v)
+    assert v["methods"]["algebraic"]["min_even_poly"] == pytest.approx(-1e-3 * gain, rel=1e-3)
+    assert v["methods"]["algebraic"]["at_omega"] == pytest.approx(w0, rel=1e-4)
+    assert v["methods"]["sweep"]["at_omega"] == pytest.approx(w0, rel=1e-4)
+
+
+def test_disagreement_is_reported_with_each_methods_evidence(monkeypatch):
+    from formulations.passivity import sweep
+
+    real_sweep = sweep.sweep
+
+    def broken(evaluate, y, **kw):
+        out = real_sweep(evaluate, y, **kw)
+        out.update(ok=False, reason="forced failure")
+        return out
+
+    monkeypatch.setattr("formulations.passivity.verdict.sweep", broken)
+    v = check_coefficients([1, 2], [1, 1])
+    assert not v["positive_real"] and not v["agree"]
+    assert v["reason"].startswith("methods disagree")
+    assert "kyp yes" in v["reason"] and "algebraic yes" in v["reason"] and "sweep no" in v["reason"]
+
+
+# -- cross-check with python-control ----------------------------------------------------------
+
+CONTROL_CASES = [([1, 2], [1, 1]), ([1], [1, 1]), ([1, 3, 5, 3, 1], [1, 2, 4, 2, 1]), ([1, -1], [1, 1]),
+                 ([1, 2e-3 * (1 - 1.001), 1], [1, 2e-3, 1])]
+
+
+@pytest.mark.parametrize("num, den", CONTROL_CASES)
+def test_sweep_matches_control_frequency_response(num, den):
+    control = pytest.importorskip("control")
+    v = check_coefficients(num, den)
+    w = np.logspace(-3, 3, 20001)
+    resp = control.frequency_response(control.tf(num, den), w)
+    re = np.real(resp.complex).ravel()
+    assert v["methods"]["sweep"]["min_re"] <= re.min() + 1e-9
+    # the grid starts 3 decades below the slowest pole or zero: the minimum at w -> 0 is off by ~1e-6
+    assert v["methods"]["sweep"]["min_re"] == pytest.approx(v["methods"]["algebraic"]["min_even_poly"], abs=1e-5)
+
+
+@pytest.mark.parametrize("num, den", CONTROL_CASES)
+def test_matches_control_ispassive(num, den):
+    control = pytest.importorskip("control")
+    pytest.importorskip("cvxopt")  # control.ispassive solves its LMI with cvxopt
+    assert control.ispassive(control.tf(num, den)) == check_coefficients(num, den)["positive_real"]
+
+
+# -- CLI ---------------------------------------------------------------------------------------
+
+def _cli_json(capsys, *argv):
+    assert main(["passivity", *argv, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_cli_coeffs_json_shape(capsys):
+    out = _cli_json(capsys, "--coeffs", "num=1.2e-3,0.8,35,210,400;den=2e-5,0.01,1.3,20,100")
+    assert out["positive_real"] is True and isinstance(out["reason"], str)
+    assert {"status", "feasible", "margin"} <= set(out["methods"]["kyp"])
+    assert {"min_even_poly", "ok"} <= set(out["methods"]["algebraic"])
+    assert {"min_re", "at_omega"} <= set(out["methods"]["sweep"])
+
+
+def test_cli_network_netlist_and_result(capsys, tmp_path):
+    values = "L1=1e-3,L2=1e-3,C1=0.1931,C2=0.6447,R=615"
+    a = _cli_json(capsys, "--network", "Z7", "--values", values)
+    b = _cli_json(capsys, "--netlist", Z7, "--values", values)
+    path = tmp_path / "result.json"
+    path.write_text(json.dumps({"network": "Z7", "values": {"L1": 1e-3, "L2": 1e-3, "C1": 0.1931, "C2": 0.6447,
+                                                             "R": 615.0}, "J": 1.0}))
+    c = _cli_json(capsys, "--result", str(path))
+    assert a["positive_real"] and b["positive_real"] and c["positive_real"]
+    assert a["admittance"] == b["admittance"] == c["admittance"]
+
+
+@pytest.mark.parametrize("argv", [
+    ["--coeffs", ""], ["--coeffs", "num=;den=1,2"], ["--coeffs", "num=1,x;den=1,2"], ["--coeffs", "num=0,0;den=1,2"],
+    ["--coeffs", "num=1,2;den=0"], ["--coeffs", "num=1,2"], ["--coeffs", "num=1;den=1;foo=2"],
+    ["--network", "Z7"], ["--network", "Z7", "--values", "L1=1,L2=1,C1=1,C2=1"],
+    ["--network", "Z7", "--values", "L1=1,L2=1,C1=1,C2=1,R=abc"], ["--network", "Z99", "--values", "R=1"],
+    ["--result", "/nonexistent/result.json"],
+])
+def test_cli_bad_input_is_one_line_exit_2(capsys, argv):
+    assert main(["passivity", *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("hmdv passivity: error:") and "\n" not in err
+
+
+def test_cli_result_file_without_keys(capsys, tmp_path):
+    path = tmp_path / "bad.json"
+    path.write_text("[1, 2]")
+    assert main(["passivity", "--result", str(path)]) == 2
+    assert "network" in capsys.readouterr().err
+
+
+# -- speed ---------------------------------------------------------------------------------------
+
+def test_biquartic_verdict_under_0_2_s(capsys):
+    num, den = ["1.2e-3", "0.8", "35", "210", "400"], ["2e-5", "0.01", "1.3", "20", "100"]
+    check_coefficients(num, den)  # warm-up: lazy imports and cvxpy's first compile
+    times = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        v = check_coefficients(num, den)
+        times.append(time.perf_counter() - t0)
+    assert v["positive_real"]
+    median = sorted(times)[2]
+    with capsys.disabled():
+        print(f"\n[passivity] biquartic verdict: median {median * 1e3:.1f} ms of 5 (max {max(times) * 1e3:.1f} ms)")
+    assert median < 0.2
+
+
+# -- the paper -------------------------------------------------------------------------------------
+
+def test_paper_report():
+    pytest.importorskip("formulations.paper")
+    from formulations.passivity import paper_report
+
+    rows = {r["network"]: r for r in paper_report()["rows"]}
+    assert len(rows) == 9
+    for r in rows.values():
+        assert r["network_verdict"]["positive_real"], (r["network"], r["network_verdict"]["reason"])
+        assert r["printed_equals_network"] == (not r["printed_disagreements"])
+        if r["printed_equals_network"]:
+            assert r["printed_verdict"]["positive_real"]
+    # the misprinted H of Z4 and Z9 makes the printed admittance non-positive-real at Table 2
+    for name in ("Z4", "Z9"):
+        assert [d["coefficient"] for d in rows[name]["printed_disagreements"]] == ["H"]
+        assert not rows[name]["printed_verdict"]["positive_real"]
+        assert rows[name]["printed_verdict"]["min_re"] < 0
