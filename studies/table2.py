@@ -68,12 +68,23 @@ def table2(out_dir, solvers=DEFAULT_SOLVERS, networks=tuple(PRESETS), seed=0, re
         records = _solve_missing(out, solvers, networks, seed, progress)
     best = best_per_network(records, networks)
     rows = [_row(n, best.get(n), passivity) for n in networks]
+    star = retuned_row()
     (out / "table2.json").write_text(json.dumps(
-        [{k: r[k] for k in ("network", "values", "rms", "J", "solver", "feasible", "violation")} for r in rows],
-        indent=2))
+        [{k: r[k] for k in ("network", "values", "rms", "J", "solver", "feasible", "violation")}
+         for r in [star, *rows]], indent=2))
     _write_csv(out / "table2.csv", rows)
-    (out / "table2.md").write_text(markdown(rows))
-    return rows
+    (out / "table2.md").write_text(markdown(rows, star))
+    return [star, *rows]
+
+
+def retuned_row() -> dict:
+    """Z0*: the conventional damper with c chosen by the same problem."""
+    from formulations.retuned import best_damper
+
+    z = best_damper()
+    return {"network": "Z0*", "values": {"c": z["damping_Ns_per_m"]}, "rms": z["rms"], "J": z["J"],
+            "solver": "log grid + bounded Brent (1-D)", "feasible": z["feasible"], "violation": 0.0,
+            "baseline_rms": z["baseline_rms"]}
 
 
 def _solve_missing(out, solvers, networks, seed, progress) -> list[dict]:
@@ -120,7 +131,7 @@ def _pct(x, base) -> str:
     return f"{100 * (x / base - 1):+.2f}%"
 
 
-def markdown(rows) -> str:
+def markdown(rows, star=None) -> str:
     base = next((r["baseline_rms"] for r in rows if r["baseline_rms"]), None)
     elems = paper.ELEMENTS
     unit = lambda k: DISPLAY[k[0]][1]
@@ -144,20 +155,31 @@ def markdown(rows) -> str:
         J = f"{r['J']:.5f}" if r["feasible"] else "-"
         pv = " / ".join(_display(k, r["paper_values"][k]) for k in elems)
         lines.append(f"| {r['network']} | {r['solver']} | " + " | ".join(cells) + f" | {J} | {status} | {pv} |")
-    lines += ["", "## Table 3: RMS responses, ours beside the paper's (change against Z0)", ""]
+    lines += ["", "## Table 3: RMS responses, ours beside the paper's (change against Z0; last column "
+              "against Z0*, the retuned damper)", ""]
     if base:
         p0 = paper.TABLE3["Z0"]
-        lines += ["| network | BA ours (m/s²) | BA paper | SWS ours (m) | SWS paper | DTL ours (N) | DTL paper |",
-                  "|---|---|---|---|---|---|---|",
+        lines += ["| network | BA ours (m/s²) | BA paper | SWS ours (m) | SWS paper | DTL ours (N) | DTL paper "
+                  "| DTL vs Z0* |", "|---|---|---|---|---|---|---|---|",
                   f"| Z0 | {base['BA']:.4f} | {p0['BA']:.4f} | {base['SWS']:.5f} | {p0['SWS']:.4f} | "
-                  f"{base['DTL']:.2f} | {p0['DTL']:.2f} |"]
+                  f"{base['DTL']:.2f} | {p0['DTL']:.2f} | |"]
+        if star:
+            sr = star["rms"]
+            lines.append(f"| Z0* (c = {star['values']['c']:.1f} N s/m) | {sr['BA']:.4f} ({_pct(sr['BA'], base['BA'])}) | "
+                         f"- | {sr['SWS']:.5f} ({_pct(sr['SWS'], base['SWS'])}) | - | "
+                         f"{sr['DTL']:.2f} ({_pct(sr['DTL'], base['DTL'])}) | - | |")
         for r in rows:
             pr = r["paper_rms"]
             cells = []
             for k, f in (("BA", ".4f"), ("SWS", ".5f"), ("DTL", ".2f")):
                 ours = "-" if not r["feasible"] else f"{r['rms'][k]:{f}} ({_pct(r['rms'][k], base[k])})"
                 cells += [ours, f"{pr[k]:{f}} ({_pct(pr[k], p0[k])})"]
-            lines.append(f"| {r['network']} | " + " | ".join(cells) + " |")
+            vs_star = "-" if not (r["feasible"] and star) else _pct(r["rms"]["DTL"], star["rms"]["DTL"])
+            lines.append(f"| {r['network']} | " + " | ".join(cells) + f" | {vs_star} |")
+        if star:
+            lines += ["", "Z0* is the plain spring-damper with its damper retuned by the same problem (min DTL "
+                      "with BA and SWS no worse than Z0). A network's change against Z0* is what the network "
+                      "adds beyond retuning the damper."]
     lines += ["", "## The paper's Table 2 values evaluated in our SI model", "",
               "| network | stable | BA (m/s²) | SWS (m) | DTL (N) | J | feasible |", "|---|---|---|---|---|---|---|"]
     for r in rows:

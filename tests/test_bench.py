@@ -47,6 +47,7 @@ def test_table2_rows_flag_bounds_and_mark_infeasible(tmp_path):
 
     rows = table2(tmp_path, solvers=("ipopt",), networks=("Z7", "Z1"), progress=False)
     by = {r["network"]: r for r in rows}
+    assert rows[0]["network"] == "Z0*" and rows[0]["feasible"] and rows[0]["J"] < 1
     z7, z1 = by["Z7"], by["Z1"]
     assert z7["feasible"] and z7["J"] < 1
     assert z7["bounds"]  # the optimum sits on the box: at least one element is flagged
@@ -56,5 +57,5 @@ def test_table2_rows_flag_bounds_and_mark_infeasible(tmp_path):
     assert "infeasible" in (tmp_path / "table2.md").read_text()
     assert z7["paper_values_in_model"]["values"] == TABLE2_SI["Z7"]
     data = json.loads((tmp_path / "table2.json").read_text())
-    assert [d["network"] for d in data] == ["Z7", "Z1"]
+    assert [d["network"] for d in data] == ["Z0*", "Z7", "Z1"]
     assert set(data[0]) >= {"network", "values", "rms", "J", "solver"}
