@@ -1,0 +1,329 @@
+"""Frequency responses, equivalent damping ratio, batched RMS and common-road simulation.
+
+Physics-level building blocks of the paper's Section 4 analyses (the figures and tables
+are composed in :mod:`studies.analyses`).
+
+Frequency response normalisation
+--------------------------------
+:meth:`formulations.quartercar.QuarterCar.state_space` realises the map from the road
+white noise ``w`` (E[w(t) w(t+tau)] = q delta(tau)) to (BA, SWS, DTL), with the road
+displacement z_r as the last state. Two normalisations are offered:
+
+* ``per="white_noise"``: ``H_w(jw) = C (jw I - A)^-1 B``, per unit of ``w``; then
+  RMS_i^2 = q / (2 pi) * integral over all real w of |H_w,i(jw)|^2 dw. It contains the road
+  filter b / (jw + a) and so depends on the speed.
+* ``per="road_displacement"`` (default): ``H_w / H_zr`` with ``H_zr = e_last (jw I - A)^-1 B
+  = b / (jw + a)``: the vehicle's own gain per metre of road displacement,
+  BA in (m/s^2)/m, SWS in m/m, DTL in N/m. It does not depend on speed or roughness
+  (the road filter cancels), which is what the paper's Fig. 7 compares.
+
+Equivalent damping ratio
+------------------------
+Eq. (18)-(23) of the paper: a damper c has zeta = c / (2 sqrt(k_s m_s)); the motor
+with the network across it exerts F = k_t k_e Y(s) v_rel, so the network's
+frequency-dependent counterpart is zeta_e(f) = |k_t k_e Y(j 2 pi f)| / (2 sqrt(k_s m_s)),
+with Y = 1/Z_e the network's admittance. :func:`printed_eq22_check` records where the
+paper's printed Eq. (19)-(22) depart from this.
+"""
+from __future__ import annotations
+
+import math
+import time
+from functools import lru_cache
+
+import numpy as np
+
+from . import h2
+from .quartercar import OUTPUTS, QuarterCar
+from .road import Road
+from .vehicle import Vehicle
+
+PER = ("road_displacement", "white_noise")
+
+
+# ---------------------------------------------------------------------------------------------
+# frequency responses
+# ---------------------------------------------------------------------------------------------
+def resolvent_response(A: np.ndarray, B: np.ndarray, C: np.ndarray, freqs_hz) -> np.ndarray:
+    """``C (jw I - A)^-1 B`` at w = 2 pi f for every f; shape (len(f), rows of C), complex."""
+    A, B, C = (np.asarray(M, dtype=float) for M in (A, B, C))
+    w = 2 * np.pi * np.atleast_1d(np.asarray(freqs_hz, dtype=float))
+    n = A.shape[0]
+    M = 1j * w[:, None, None] * np.eye(n)[None] - A[None]
+    X = np.linalg.solve(M, np.broadcast_to(B.astype(complex), (w.size, *B.shape)))
+    return np.einsum("ij,fjk->fi", C, X)
+
+
+def frequency_response(model: QuarterCar, params: dict, freqs_hz, road: Road = Road(),
+                       vehicle: Vehicle = Vehicle(), per: str = "road_displacement") -> dict:
+    """Complex gains of BA, SWS, DTL (module notes give the two normalisations ``per``).
+
+    Returns ``{"BA": array, "SWS": array, "DTL": array}`` over ``freqs_hz``.
+    """
+    if per not in PER:
+        raise ValueError(f"per must be one of {PER}, got {per!r}")
+    A, B, C = model.state_space(vehicle, params, road.decay_per_s, road.gain)
+    n = A.shape[0]
+    rows = np.vstack([C, np.eye(n)[-1:]])            # outputs and the road displacement state
+    H = resolvent_response(A, B, rows, freqs_hz)
+    if per == "road_displacement":
+        H = H[:, :-1] / H[:, -1:]
+    else:
+        H = H[:, :-1]
+    return {k: H[:, i] for i, k in enumerate(OUTPUTS)}
+
+
+# ---------------------------------------------------------------------------------------------
+# equivalent damping ratio, Eq. (18)-(23)
+# ---------------------------------------------------------------------------------------------
+def critical_damping(vehicle: Vehicle = Vehicle()) -> float:
+    """2 sqrt(k_s m_s) in N s/m, the denominator of Eq. (18)."""
+    return 2.0 * math.sqrt(vehicle.spring_N_per_m * vehicle.sprung_mass_kg)
+
+
+def damper_damping_ratio(c: float, vehicle: Vehicle = Vehicle()) -> float:
+    """Eq. (18): zeta = c / (2 sqrt(k_s m_s))."""
+    return float(c) / critical_damping(vehicle)
+
+
+def equivalent_damping_ratio(netlist, values: dict, freqs_hz, vehicle: Vehicle = Vehicle()) -> np.ndarray:
+    """zeta_e(f) = |k_t k_e Y(j 2 pi f)| / (2 sqrt(k_s m_s)), Y = 1/Z_e the network's admittance."""
+    s = 2j * np.pi * np.atleast_1d(np.asarray(freqs_hz, dtype=float))
+    Y = netlist.admittance(values, s)
+    return np.abs(vehicle.motor_constant * Y) / critical_damping(vehicle)
+
+
+def _printed_coefficients(name: str, values: dict) -> dict:
+    """The paper's printed A..J of ``name`` (Eq. 9/11/13, Appendix) at the element values."""
+    from .networks import SYMBOLS, printed
+
+    subs = {SYMBOLS[k]: float(v) for k, v in values.items() if k in SYMBOLS}
+    return {k: float(e.subs(subs)) for k, e in printed(name).items()}
+
+
+def printed_T_modulus(name: str, values: dict, freqs_hz, motor_constant: float, form: str = "eq21") -> np.ndarray:
+    """|T_i(j w)| as the paper prints it, from the printed coefficients of preset ``name``.
+
+    ``form="eq21"``: the modulus of Eq. (20)/(21), k (F..J)/(A..E) at s = j w (that ratio is
+    Z_e, not 1/Z_e: see :func:`printed_eq22_check`); ``form="eq22"``: Eq. (22)'s printed
+    expansion of that modulus, with its slips; ``form="admittance"``: k |(A..E)/(F..J)|, i.e.
+    k |Y| from the printed coefficients (the physically meant quantity).
+    """
+    c = _printed_coefficients(name, values)
+    w = 2 * np.pi * np.atleast_1d(np.asarray(freqs_hz, dtype=float))
+    A, B, C, D, E, F, G, H, I, J = (c[k] for k in "ABCDEFGHIJ")
+    num = (F * w**4 - H * w**2 + J) + 1j * (I * w - G * w**3)
+    den = (A * w**4 - C * w**2 + E) + 1j * (D * w - B * w**3)
+    if form == "eq21":
+        return motor_constant * np.abs(num / den)
+    if form == "admittance":
+        return motor_constant * np.abs(den / num)
+    if form == "eq22":
+        n2 = F**2 * w**8 + (G**2 - 2 * F * H) * w**6 + (H**2 + 2 * F * I - 2 * I * G) * w**4 \
+            + (I**2 - 2 * H * J) * w**2 + J**2
+        d2 = A**2 * w**8 + (B**2 - 2 * A * C) * w**6 + (C**2 + 2 * A * D - 2 * B * E) * w**4 \
+            + (D**2 - 2 * C * E) * w**2 + E**2
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return motor_constant * np.sqrt(n2 / d2)
+    raise ValueError(f"form must be eq21, eq22 or admittance, got {form!r}")
+
+
+@lru_cache(maxsize=1)
+def printed_eq22_check() -> dict:
+    """Symbolic check of the paper's Eq. (19)-(22) (sympy; a few ms, cached).
+
+    Returns a JSON-able dict: the expansion of |P(jw)|^2 for P = F s^4 + G s^3 + H s^2 + I s + J
+    (and for A..E) derived here beside Eq. (22)'s printed one, coefficient by coefficient, and
+    the verdicts on Eq. (19)-(21).
+    """
+    import sympy as sp
+
+    w = sp.Symbol("omega", positive=True)
+
+    def expansion(c4, c3, c2, c1, c0):
+        re, im = c4 * w**4 - c2 * w**2 + c0, c1 * w - c3 * w**3
+        s = sp.Symbol("s")
+        direct = sp.expand((c4 * s**4 + c3 * s**3 + c2 * s**2 + c1 * s + c0).subs(s, sp.I * w))
+        eq21_ok = sp.simplify(direct - (re + sp.I * im)) == 0
+        poly = sp.Poly(sp.expand(re**2 + im**2), w)
+        return {p: poly.coeff_monomial(w**p) for p in (8, 6, 4, 2, 0)}, eq21_ok
+
+    A, B, C, D, E, F, G, H, I, J = sp.symbols("A B C D E F G H I J")
+    printed_num = {8: F**2, 6: G**2 - 2 * F * H, 4: H**2 + 2 * F * I - 2 * I * G, 2: I**2 - 2 * H * J, 0: J**2}
+    printed_den = {8: A**2, 6: B**2 - 2 * A * C, 4: C**2 + 2 * A * D - 2 * B * E, 2: D**2 - 2 * C * E, 0: E**2}
+    num, num21 = expansion(F, G, H, I, J)
+    den, den21 = expansion(A, B, C, D, E)
+
+    def table(derived, printed):
+        return [{"power_of_omega": p, "derived": str(derived[p]), "printed": str(printed[p]),
+                 "agrees": sp.expand(derived[p] - printed[p]) == 0} for p in (8, 6, 4, 2, 0)]
+
+    num_t, den_t = table(num, printed_num), table(den, printed_den)
+    return {
+        "eq21_real_imaginary_split_correct": bool(num21 and den21),
+        "eq22_numerator": num_t, "eq22_denominator": den_t,
+        "eq22_correct": all(r["agrees"] for r in num_t + den_t),
+        "findings": [
+            "Eq. (19)-(20): k_t k_t is printed where the force law F = k_t k_e Y v (Eq. 7) needs k_t k_e "
+            "(numerically 0.99*0.99 either way for Table 1, so it changes no number).",
+            "Eq. (19) divides by Z_e, i.e. multiplies by the admittance 1/Z_e, which is right; but Eq. (20)-(22) "
+            "then write T = k (F s^4+...+J)/(A s^4+...+E), and by the paper's own Eq. (8)-(13) "
+            "1/Z = (A s^4+...+E)/(F s^4+...+J), so that ratio is Z_e, not 1/Z_e: Eq. (20)-(22) use the "
+            "impedance where the admittance 1/Z_e belongs (k Z_e is not even a damping: its unit is "
+            "N s ohm^2/m).",
+            "Eq. (21): the real/imaginary split of each polynomial at s = j w is right.",
+            "Eq. (22): omega^8, omega^6, omega^2, omega^0 terms are right; the omega^4 terms are wrong: "
+            "numerator printed H^2 + 2FI - 2IG, correct H^2 + 2FJ - 2GI; denominator printed "
+            "C^2 + 2AD - 2BE, correct C^2 + 2AE - 2BD (J and I, E and D swapped).",
+        ],
+    }
+
+
+# ---------------------------------------------------------------------------------------------
+# batched RMS
+# ---------------------------------------------------------------------------------------------
+@lru_cache(maxsize=32)
+def _state_matrix_function(key, vehicle: Vehicle, road: Road):
+    import casadi as ca
+
+    from .h2_casadi import CASADI
+    from .quartercar import make_quarter_car
+
+    model = make_quarter_car(key)
+    p = ca.SX.sym("p", len(model.parameter_names))
+    A, _, _ = model.state_space(vehicle, {n: p[i] for i, n in enumerate(model.parameter_names)},
+                                road.decay_per_s, road.gain, CASADI)
+    return ca.Function("state_matrix", [p], [ca.densify(ca.SX(A))], ["p"], ["A"])
+
+
+def _key(model: QuarterCar):
+    return None if model.network is None else model.network.text()
+
+
+def batch_rms(model: QuarterCar, P, road: Road = Road(), vehicle: Vehicle = Vehicle(),
+              parallelization: str = "serial") -> dict:
+    """RMS (BA, SWS, DTL) at every column of ``P`` (SI values in ``model.parameter_names`` order).
+
+    The RMS of all columns comes from one mapped CasADi call (``Function.map``), the state
+    matrices of all columns from another; stability is decided from batched numpy eigenvalues
+    exactly as :func:`formulations.h2_casadi.evaluate_casadi` does point by point: columns whose
+    eigenvalues all lie in the trusted band keep the CasADi value, clearly unstable ones get NaN,
+    and the few in between go to :func:`formulations.h2.evaluate` (NaN where it finds no RMS).
+
+    Returns
+    -------
+    dict
+        ``rms`` (N x 3 float array, NaN where not stable), ``stable`` (bool N), counts
+        ``n_trusted``, ``n_fallback``, ``n_unstable`` and wall times ``casadi_s``, ``eig_s``,
+        ``fallback_s``, ``total_s``.
+    """
+    from .h2_casadi import TRUSTED_EPS, rms_function
+
+    P = np.asarray(P, dtype=float)
+    if P.ndim == 1:
+        P = P[:, None]
+    n_par, N = P.shape
+    if n_par != len(model.parameter_names):
+        raise ValueError(f"P must have {len(model.parameter_names)} rows ({', '.join(model.parameter_names)})")
+    t0 = time.perf_counter()
+    rms = np.array(rms_function(model, vehicle, road).map(N, parallelization)(P)).T.reshape(N, 3)
+    t1 = time.perf_counter()
+    Af = _state_matrix_function(_key(model), vehicle, road)
+    raw = np.array(Af.map(N, parallelization)(P))
+    n = raw.shape[0]
+    As = raw.reshape(n, N, n).transpose(1, 0, 2)
+    finite = np.all(np.isfinite(As), axis=(1, 2))
+    abscissa = np.full(N, np.inf)
+    if finite.any():
+        abscissa[finite] = np.max(np.linalg.eigvals(As[finite]).real, axis=1)
+    scale = np.abs(As).sum(axis=1).max(axis=1)
+    t2 = time.perf_counter()
+    trusted = finite & (abscissa < -TRUSTED_EPS * scale)
+    unstable = ~finite | (abscissa > TRUSTED_EPS * scale)
+    middle = ~trusted & ~unstable
+    out = np.where(trusted[:, None], rms, np.nan)
+    out[trusted & ~np.all(np.isfinite(rms) & (rms > 0), axis=1)] = np.nan
+    names = model.parameter_names
+    for j in np.flatnonzero(middle):
+        try:
+            out[j] = list(h2.evaluate(model, dict(zip(names, P[:, j])), road, vehicle).as_dict().values())
+        except h2.NotStable:
+            out[j] = np.nan
+    t3 = time.perf_counter()
+    stable = np.all(np.isfinite(out), axis=1)
+    return {"rms": out, "stable": stable, "n_trusted": int(trusted.sum()), "n_fallback": int(middle.sum()),
+            "n_unstable": int((~stable).sum()), "casadi_s": t1 - t0, "eig_s": t2 - t1,
+            "fallback_s": t3 - t2, "total_s": t3 - t0}
+
+
+# ---------------------------------------------------------------------------------------------
+# several suspensions on one road realisation
+# ---------------------------------------------------------------------------------------------
+def _psd_sqrt(M: np.ndarray) -> np.ndarray:
+    w, V = np.linalg.eigh(0.5 * (M + M.T))
+    return V * np.sqrt(np.clip(w, 0.0, None))
+
+
+def discretise_stationary(A, B, q: float, dt: float):
+    """(Phi, Qd) of x_{k+1} = Phi x_k + e_k, e_k ~ N(0, Qd), exact for a stable A and E[w w'] = q delta.
+
+    Qd = P - Phi P Phi^T with the stationary covariance P (A P + P A^T + q B B^T = 0), which is
+    the integral of e^{As} q B B^T e^{A^T s} over [0, dt]. Unlike Van Loan's block exponential
+    (:func:`formulations.simulate.discretise`), which needs e^{-A dt} and overflows for the stiff
+    loops that elements at the box bounds give (e.g. an eigenvalue -4e7 1/s at dt = 2 ms makes
+    e^{8e4}), this only needs e^{A dt}. Relative cancellation error ~ eps / (|lambda_min| dt).
+    """
+    from scipy import linalg
+
+    P = q * h2.gramian(A, B)
+    phi = linalg.expm(A * dt)
+    qd = P - phi @ P @ phi.T
+    return phi, 0.5 * (qd + qd.T), P
+
+
+def simulate_common_road(models, road: Road = Road(), vehicle: Vehicle = Vehicle(), duration_s: float = 100.0,
+                         dt_s: float = 1e-3, seed: int = 0):
+    """Simulate several suspensions driven by the *same* road realisation.
+
+    ``models`` is a sequence of ``(QuarterCar, params)``. The loops are stacked into one
+    block-diagonal system driven by one white noise ``w``, discretised exactly
+    (:func:`discretise_stationary`, stiff-safe) and
+    started from the joint stationary distribution, so every block's road state is the same
+    sample path and every output is a sample of its stationary process (no transient, no
+    integration error; ``dt_s`` only sets the sampling of the traces).
+
+    Returns ``(time_s, road_m, [Simulation per model])`` with
+    :class:`formulations.simulate.Simulation` objects (their ``road_m`` is each block's copy).
+    """
+    from scipy.linalg import block_diag
+
+    from .simulate import Simulation
+
+    blocks = [m.state_space(vehicle, p, road.decay_per_s, road.gain) for m, p in models]
+    for (A, B, C), (m, _) in zip(blocks, models):
+        if not h2.is_stable(A, B, C):
+            raise h2.NotStable(f"the closed loop {m.parameter_names} is not asymptotically stable")
+    A = block_diag(*[b[0] for b in blocks])
+    B = np.vstack([b[1] for b in blocks])
+    C = block_diag(*[b[2] for b in blocks])
+    sizes = np.cumsum([0] + [b[0].shape[0] for b in blocks])
+    phi, qd, P = discretise_stationary(A, B, road.noise_intensity, dt_s)
+    rng = np.random.default_rng(seed)
+    steps = int(round(duration_s / dt_s))
+    chol = _psd_sqrt(qd)
+    x = _psd_sqrt(P) @ rng.standard_normal(len(A))
+    noise = rng.standard_normal((steps, len(A))) @ chol.T
+    states = np.empty((steps, len(A)))
+    for k in range(steps):
+        states[k] = x
+        x = phi @ x + noise[k]
+    y = states @ C.T
+    t = np.arange(steps) * dt_s
+    sims = [Simulation(t, states[:, sizes[i + 1] - 1], dict(zip(OUTPUTS, y[:, 3 * i:3 * i + 3].T)))
+            for i in range(len(models))]
+    return t, sims[0].road_m, sims
+
+
+__all__ = ["resolvent_response", "frequency_response", "critical_damping", "damper_damping_ratio",
+           "equivalent_damping_ratio", "printed_T_modulus", "printed_eq22_check", "batch_rms",
+           "discretise_stationary", "simulate_common_road", "PER"]

@@ -1,0 +1,156 @@
+"""Z0*: the conventional spring-damper with its damping retuned by the paper's own problem.
+
+The paper compares its bridge networks with a conventional suspension Z0 whose damper
+c_pas is fixed (and never stated; :mod:`formulations.baseline` holds the calibrated
+value). A fair comparison also gives the *damper* the optimisation the networks get:
+Z0* is the damper c that solves Eq. (15)-(17) itself,
+
+    min_c  DTL(c) / DTL_pas   s.t.  BA(c) <= BA_pas,  SWS(c) <= SWS_pas,  DTL(c) <= DTL_pas,
+
+with the same baseline (Z0 with c_pas, same road and vehicle) as the networks'
+problem (:class:`formulations.table2.Table2`). It is one-dimensional, so it is solved
+essentially exactly: a dense log grid (plus c_pas itself, which is feasible by
+construction), then a bounded scalar minimisation on the two grid cells around the
+best feasible grid point and a bisection of each feasibility boundary inside them;
+the best feasible of these candidates wins.
+
+For the Table 1 vehicle the optimum is not interior: DTL keeps falling as c grows and
+the body-acceleration constraint becomes active (BA(c*) = BA_pas to ~1e-15
+relative), so the bisection is what pins c*.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import optimize
+
+from .baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
+from .quartercar import QuarterCar
+from .road import Road
+from .table2 import CONSTRAINTS, Table2
+from .vehicle import Vehicle
+
+#: Search interval of the damping, N s/m (the Table 1 optimum is near 1.2e3).
+DAMPING_BOUNDS_NS_PER_M = (10.0, 1e5)
+#: Points of the log10 grid over :data:`DAMPING_BOUNDS_NS_PER_M`.
+GRID_POINTS = 241
+#: Bisection steps of a feasibility boundary (one grid cell is 0.017 decades: 60 steps
+#: leave ~1e-20 decades, i.e. the last double bit).
+BISECTION_STEPS = 60
+
+
+def _problem(road: Road, vehicle: Vehicle, baseline_damping: float) -> Table2:
+    return Table2(QuarterCar(None), road=road, vehicle=vehicle, baseline_damping_Ns_per_m=float(baseline_damping))
+
+
+def damper_point(c: float, road: Road = Road(), vehicle: Vehicle = Vehicle(),
+                 baseline_damping: float = DEFAULT_BASELINE_DAMPING_NS_PER_M) -> dict:
+    """RMS, J, constraint values and feasibility of the damper ``c`` in the Table 2 problem."""
+    return _Evaluator(_problem(road, vehicle, baseline_damping))(math.log10(c))
+
+
+class _Evaluator:
+    """Memoised evaluation of the damper problem in x = log10 c."""
+
+    def __init__(self, problem: Table2):
+        self.problem, self.cache, self.n_evals = problem, {}, 0
+
+    def __call__(self, x: float) -> dict:
+        x = float(x)
+        if x not in self.cache:
+            self.n_evals += 1
+            rms = self.problem.rms([x])
+            rms = None if rms is None else {k: float(v) for k, v in rms.items()}
+            if rms is None:
+                self.cache[x] = {"damping_Ns_per_m": 10.0 ** x, "rms": None, "J": math.inf,
+                                 "g": [math.inf] * len(CONSTRAINTS), "violation": math.inf, "feasible": False}
+            else:
+                J, g = self.problem.objective_and_constraints(rms)
+                violation = float(np.sum(np.maximum(g, 0.0)))
+                self.cache[x] = {"damping_Ns_per_m": 10.0 ** x, "rms": rms, "J": float(J),
+                                 "g": [float(v) for v in g], "violation": violation,
+                                 "feasible": bool(np.all(g <= 0.0))}
+        return self.cache[x]
+
+
+def _boundary(ev: _Evaluator, x_in: float, x_out: float) -> float:
+    """Feasible end of the bisected bracket between a feasible and an infeasible point."""
+    for _ in range(BISECTION_STEPS):
+        mid = 0.5 * (x_in + x_out)
+        if mid in (x_in, x_out):
+            break
+        if ev(mid)["feasible"]:
+            x_in = mid
+        else:
+            x_out = mid
+    return x_in
+
+
+def best_damper(road: Road = Road(), vehicle: Vehicle = Vehicle(),
+                baseline_damping: float = DEFAULT_BASELINE_DAMPING_NS_PER_M,
+                bounds=DAMPING_BOUNDS_NS_PER_M, grid_points: int = GRID_POINTS) -> dict:
+    """Z0*, the damper that minimises DTL/DTL_pas subject to BA, SWS (and DTL) <= Z0's.
+
+    Parameters
+    ----------
+    road, vehicle
+        Speed, noise intensity and quarter car (the damper does not see the motor constant).
+    baseline_damping
+        c_pas of the baseline Z0 that defines BA_pas, SWS_pas, DTL_pas.
+    bounds, grid_points
+        Search interval (N s/m) and size of the log10 grid.
+
+    Returns
+    -------
+    dict
+        ``damping_Ns_per_m``, ``rms`` (BA, SWS, DTL), ``J`` (= DTL/DTL_pas), ``feasible``, plus
+        ``ratios`` to the baseline, ``g``, ``baseline_rms``, ``active`` (names of the constraints
+        within 1e-9 of active), ``n_evals`` and ``provenance``.
+
+    Examples
+    --------
+    >>> z = best_damper()
+    >>> z["feasible"] and z["J"] < 1.0
+    True
+    """
+    problem = _problem(road, vehicle, baseline_damping)
+    ev = _Evaluator(problem)
+    lo, hi = (math.log10(b) for b in bounds)
+    grid = np.linspace(lo, hi, int(grid_points))
+    points = [ev(x) for x in grid]
+    feasible = [i for i, p in enumerate(points) if p["feasible"]]
+    candidates = [ev(math.log10(baseline_damping))]
+    if feasible:
+        i = min(feasible, key=lambda k: points[k]["J"])
+        candidates.append(points[i])
+        left, right = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+        if right > left:
+            def merit(x):
+                p = ev(x)
+                return p["J"] if p["feasible"] else p["J"] + 1e3 * (1.0 + p["violation"])
+
+            res = optimize.minimize_scalar(merit, bounds=(left, right), method="bounded",
+                                           options={"xatol": 1e-12})
+            candidates.append(ev(float(res.x)))
+        for j in (i - 1, i + 1):
+            if 0 <= j < len(grid) and not points[j]["feasible"]:
+                candidates.append(ev(_boundary(ev, float(grid[i]), float(grid[j]))))
+    ok = [c for c in candidates if c["feasible"]]
+    best = min(ok, key=lambda c: c["J"]) if ok else min(candidates, key=lambda c: c["violation"])
+    base = {k: float(v) for k, v in problem.baseline().items()}
+    ratios = None if best["rms"] is None else {k: best["rms"][k] / base[k] for k in base}
+    return {
+        "damping_Ns_per_m": best["damping_Ns_per_m"],
+        "rms": best["rms"], "J": best["J"], "feasible": best["feasible"],
+        "ratios": ratios, "g": dict(zip(CONSTRAINTS, best["g"])), "baseline_rms": base,
+        "active": [k for k, v in zip(CONSTRAINTS, best["g"]) if abs(v) <= 1e-9],
+        "damping_ratio": best["damping_Ns_per_m"] / (2 * math.sqrt(vehicle.spring_N_per_m * vehicle.sprung_mass_kg)),
+        "n_evals": ev.n_evals,
+        "provenance": {"network": "Z0*", "speed_m_s": road.speed_m_s, "noise_intensity": road.noise_intensity,
+                       "baseline_damping_Ns_per_m": float(baseline_damping), "bounds_Ns_per_m": list(bounds),
+                       "grid_points": int(grid_points), "method": "log grid + bounded scalar + boundary bisection"},
+    }
+
+
+__all__ = ["best_damper", "damper_point", "DAMPING_BOUNDS_NS_PER_M", "GRID_POINTS"]
