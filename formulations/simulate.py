@@ -1,8 +1,11 @@
-"""Seeded time-domain simulation of the closed loop under the white-noise road.
+"""Seeded time-domain simulation of closed loops under the white-noise road.
 
-The linear system is discretised exactly (zero-order hold of the state, Van Loan's
-method for the noise covariance), so the simulated outputs are samples of the same
-stationary process whose variance the H2 norm gives, with no integration error.
+The linear system is discretised exactly (zero-order hold of the state; noise
+covariance Qd = P - Phi P Phi^T from the stationary covariance P, which needs only
+e^{A dt} and so stays finite for the stiff loops that elements at the box bounds
+give) and started from its stationary distribution. The simulated outputs are
+samples of the same stationary process whose variance the H2 norm gives, with no
+integration error and no start-up transient.
 """
 from __future__ import annotations
 
@@ -10,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import linalg
+from scipy.linalg import block_diag
 
 from .h2 import NotStable, gramian, is_stable
 from .quartercar import OUTPUTS, QuarterCar
@@ -31,22 +35,20 @@ class Simulation:
         out = {}
         for k, v in self.outputs.items():
             ms = np.array([np.mean(b ** 2) for b in np.array_split(v, batches)])
-            mean_sq = ms.mean()
-            out[k] = float(ms.std(ddof=1) / np.sqrt(batches) / (2 * np.sqrt(mean_sq)))
+            out[k] = float(ms.std(ddof=1) / np.sqrt(batches) / (2 * np.sqrt(ms.mean())))
         return out
 
 
 def discretise(A, B, q: float, dt: float):
-    """(Phi, Qd): x_{k+1} = Phi x_k + e_k, e_k ~ N(0, Qd), exact for E[w w'] = q delta."""
-    n = A.shape[0]
-    M = np.zeros((2 * n, 2 * n))
-    M[:n, :n] = -A
-    M[:n, n:] = q * B @ B.T
-    M[n:, n:] = A.T
-    E = linalg.expm(M * dt)
-    phi = E[n:, n:].T
-    qd = phi @ E[:n, n:]
-    return phi, 0.5 * (qd + qd.T)
+    """(Phi, Qd, P): x_{k+1} = Phi x_k + e_k, e_k ~ N(0, Qd), exact for stable A and E[w w'] = q delta.
+
+    P is the stationary covariance (A P + P A^T + q B B^T = 0) and Qd = P - Phi P Phi^T,
+    the integral of e^{As} q B B^T e^{A^T s} over [0, dt].
+    """
+    P = q * gramian(A, B)
+    phi = linalg.expm(A * dt)
+    qd = P - phi @ P @ phi.T
+    return phi, 0.5 * (qd + qd.T), P
 
 
 def _psd_sqrt(M: np.ndarray) -> np.ndarray:
@@ -55,21 +57,37 @@ def _psd_sqrt(M: np.ndarray) -> np.ndarray:
     return V * np.sqrt(np.clip(w, 0.0, None))
 
 
-def simulate(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehicle = Vehicle(),
-             duration_s: float = 100.0, dt_s: float = 1e-3, seed: int = 0) -> Simulation:
-    """Simulate from the stationary distribution, so no start-up transient biases the RMS."""
-    A, B, C = model.state_space(vehicle, params, road.decay_per_s, road.gain)
-    if not is_stable(A, B, C):
-        raise NotStable("the closed loop is not asymptotically stable")
-    phi, qd = discretise(A, B, road.noise_intensity, dt_s)
+def simulate_many(models, road: Road = Road(), vehicle: Vehicle = Vehicle(), duration_s: float = 100.0,
+                  dt_s: float = 1e-3, seed: int = 0) -> list[Simulation]:
+    """Simulate several ``(QuarterCar, params)`` loops driven by the *same* road realisation.
+
+    The loops are stacked block-diagonally and driven by one white noise, so every block's
+    road state is the same sample path.
+    """
+    blocks = [m.state_space(vehicle, p, road.decay_per_s, road.gain) for m, p in models]
+    for (A, B, C), (m, _) in zip(blocks, models):
+        if not is_stable(A, B, C):
+            raise NotStable(f"the closed loop with {', '.join(m.parameter_names)} is not asymptotically stable")
+    A = block_diag(*[b[0] for b in blocks])
+    B = np.vstack([b[1] for b in blocks])
+    C = block_diag(*[b[2] for b in blocks])
+    ends = np.cumsum([b[0].shape[0] for b in blocks])
+    phi, qd, P = discretise(A, B, road.noise_intensity, dt_s)
     rng = np.random.default_rng(seed)
     steps = int(round(duration_s / dt_s))
-    chol = _psd_sqrt(qd)
-    x = _psd_sqrt(road.noise_intensity * gramian(A, B)) @ rng.standard_normal(len(A))
-    noise = rng.standard_normal((steps, len(A))) @ chol.T
+    x = _psd_sqrt(P) @ rng.standard_normal(len(A))
+    noise = rng.standard_normal((steps, len(A))) @ _psd_sqrt(qd).T
     states = np.empty((steps, len(A)))
     for k in range(steps):
         states[k] = x
         x = phi @ x + noise[k]
     y = states @ C.T
-    return Simulation(np.arange(steps) * dt_s, states[:, -1], dict(zip(OUTPUTS, y.T)))
+    t = np.arange(steps) * dt_s
+    return [Simulation(t, states[:, ends[i] - 1], dict(zip(OUTPUTS, y[:, 3 * i:3 * i + 3].T)))
+            for i in range(len(models))]
+
+
+def simulate(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehicle = Vehicle(),
+             duration_s: float = 100.0, dt_s: float = 1e-3, seed: int = 0) -> Simulation:
+    """Simulate one loop from its stationary distribution."""
+    return simulate_many([(model, params)], road, vehicle, duration_s, dt_s, seed)[0]

@@ -52,6 +52,7 @@ import numpy as np
 
 from formulations import paper
 from formulations import responses as resp
+from formulations.simulate import simulate_many
 from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
 from formulations.h2 import NotStable, evaluate
 from formulations.networks import resolve
@@ -627,7 +628,7 @@ def time_domain(models: dict | None = None, speeds=(10.0, 20.0, 30.0), out_dir="
     ``baseline_damping`` (Z0* retuned at 20 m/s). The designs stay fixed across speeds.
 
     Speed ``i`` uses seed ``seed + i``. Each simulation starts from the stationary
-    distribution and is discretised exactly (:func:`formulations.responses.simulate_common_road`),
+    distribution and is discretised exactly (:func:`formulations.simulate.simulate_many`),
     so the simulated RMS differs from the H2 RMS by sampling error only: ``standard_error`` is
     the batch-means standard error (``batches`` batches), ``z`` = (simulated - H2) / standard error,
     and ``agrees`` means |z| <= :data:`AGREEMENT_SE`.
@@ -641,7 +642,8 @@ def time_domain(models: dict | None = None, speeds=(10.0, 20.0, 30.0), out_dir="
     for i, speed in enumerate(_progress(speeds, progress, desc="time domain")):
         road = _road(speed, noise_intensity)
         t0 = time.perf_counter()
-        t, road_m, sims = resp.simulate_common_road([models[k] for k in labels], road, vehicle, duration_s, dt_s, seed + i)
+        sims = simulate_many([models[k] for k in labels], road, vehicle, duration_s, dt_s, seed + i)
+        t, road_m = sims[0].time_s, sims[0].road_m
         wall = time.perf_counter() - t0
         rows = {}
         for label, sim in zip(labels, sims):

@@ -15,7 +15,7 @@ from formulations.networks import resolve
 from formulations.quartercar import QuarterCar
 from formulations.retuned import best_damper, damper_point
 from formulations.road import Road
-from formulations.simulate import discretise
+from formulations.simulate import discretise, simulate_many
 from formulations.vehicle import Vehicle
 from studies import analyses as an
 
@@ -171,10 +171,22 @@ def test_sensitivity_maps_small(tmp_path):
 
 
 # --------------------------------------------------------------------------- time domain
+def _van_loan(A, B, q, dt):
+    """The textbook block-exponential discretisation, as an independent reference."""
+    from scipy import linalg
+
+    n = A.shape[0]
+    M = np.zeros((2 * n, 2 * n))
+    M[:n, :n], M[:n, n:], M[n:, n:] = -A, q * B @ B.T, A.T
+    E = linalg.expm(M * dt)
+    phi = E[n:, n:].T
+    return phi, phi @ E[:n, n:]
+
+
 def test_discretise_stationary_matches_van_loan():
     A, B, _ = QuarterCar(None).state_space(Vehicle(), {"c": 1200.0}, Road().decay_per_s, Road().gain)
-    phi, qd, _ = resp.discretise_stationary(A, B, 0.48, 2e-3)
-    phi2, qd2 = discretise(A, B, 0.48, 2e-3)
+    phi, qd, _ = discretise(A, B, 0.48, 2e-3)
+    phi2, qd2 = _van_loan(A, B, 0.48, 2e-3)
     assert np.allclose(phi, phi2, rtol=1e-10, atol=1e-13)
     assert np.allclose(qd, qd2, rtol=1e-6, atol=1e-9 * np.abs(qd2).max())
 
@@ -191,7 +203,8 @@ def test_time_domain_agrees_with_h2(tmp_path, z0_star):
             assert abs(r["simulated_rms"][k] - r["h2_rms"][k]) <= 3 * r["standard_error"][k]
             assert r["standard_error"][k] < 0.1 * r["h2_rms"][k]
     # one road for all three models (each block's copy of z_r agrees to rounding, ~1e-8 relative)
-    t, road_m, sims = resp.simulate_common_road(list(models.values()), Road(), Vehicle(), 2.0, 4e-3, 1)
+    sims = simulate_many(list(models.values()), Road(), Vehicle(), 2.0, 4e-3, 1)
+    road_m = sims[0].road_m
     assert all(np.max(np.abs(s.road_m - road_m)) <= 1e-7 * np.max(np.abs(road_m)) for s in sims)
 
 
