@@ -10,19 +10,19 @@ Y = N/D (coprime) is positive real iff
   * Re Y(jw) >= 0: the even polynomial E(x) = Re[N(jw) D(-jw)], x = w^2, is
     non-negative on x >= 0, i.e. its roots of odd multiplicity avoid x > 0 (Sturm
     counts) and its leading coefficient is positive.
-Every decision is made in exact rational arithmetic; only the reported minimum is a
-floating-point number.
+Every decision, and the reported minimum of Re Y (at exactly isolated critical
+points), is computed in exact rational arithmetic.
 
 *Strict* here means input-strictly passive: inf over w in [0, inf] of Re Y(jw) > 0,
 so Y - delta is positive real for some delta > 0 (a lossless LC function is not).
 """
 from __future__ import annotations
 
-import mpmath
+import math
+
 import sympy as sp
 
-from .rational import (QQ, S, Admittance, even_part_in_x, is_hurwitz, mirror, mp_roots, roots_in_open_interval,
-                       scale_variable, to_mpf)
+from .rational import QQ, S, Admittance, even_part_in_x, is_hurwitz, mirror, roots_in_open_interval, scale_variable
 
 
 def test(y: Admittance) -> dict:
@@ -35,26 +35,31 @@ def test(y: Admittance) -> dict:
         failures.append(f"pole at infinity with negative residue b = {float(sp_.b):.3g}")
     if sp_.repeated:
         failures.append("repeated pole on the imaginary axis")
-    if not is_hurwitz(sp_.rest_den):
-        failures.append("pole in the open right half-plane" if not sp_.repeated else
-                        "denominator not Hurwitz after removing imaginary-axis poles")
+    if not is_hurwitz(sp_.off_axis_den):
+        failures.append("pole in the open right half-plane")
     if sp_.has_lossless and not _is_reactance(sp_.lossless_num, sp_.lossless_den):
         failures.append("imaginary-axis pole with a residue that is not real and positive")
 
     e = even_part_in_x(y.num * mirror(y.den))
     q = even_part_in_x(y.den * mirror(y.den))
-    nonneg, strict_sign = _nonnegative(e)
+    nonneg = _nonnegative(e)
     if not nonneg:
         failures.append("Re Y(jw) < 0 in some band (even polynomial changes sign on x > 0)")
-    minimum, at_x = _minimum_ratio(e, q, y.frequency_scale)
+    # Re Y = E/Q with Q = |D(jw)|^2; both vanish at imaginary-axis poles, so cancel first
+    if e.is_zero:
+        ec, qc = e, sp.Poly(1, S, domain=QQ)
+    else:
+        g = sp.gcd(e, q)
+        ec, qc = e.exquo(g), q.exquo(g)
+    minimum, at_x = _minimum_ratio(ec, qc, y.frequency_scale)
     if nonneg and minimum is not None and minimum < 0:
         minimum = 0.0  # rounding at a double root of E: the exact test proved E >= 0
-    strict = not failures and strict_sign and _positive_at_infinity(e, q)
+    strict = not failures and _strictly_positive(ec, qc)
     return {
         "ok": not failures,
         "strict": bool(strict),
         "min_even_poly": minimum,
-        "at_omega": None if at_x is None else float(mpmath.sqrt(at_x)),
+        "at_omega": None if at_x is None else math.sqrt(float(at_x)),
         "even_poly": [float(c) for c in e.all_coeffs()],
         "reason": "; ".join(failures) if failures else ("strictly positive real" if strict else
                                                         "positive real, not strictly"),
@@ -69,32 +74,33 @@ def _is_reactance(n1: sp.Poly, g: sp.Poly) -> bool:
     return is_hurwitz(g + n1)
 
 
-def _nonnegative(e: sp.Poly) -> tuple[bool, bool]:
-    """(E >= 0 on x > 0, E > 0 on x >= 0), exactly."""
+def _nonnegative(e: sp.Poly) -> bool:
+    """E >= 0 on x > 0, exactly: no root of odd multiplicity in x > 0, positive leading term."""
     if e.is_zero:
-        return True, False
+        return True
     _, factors = e.sqf_list()
     odd = sp.Poly(1, S, domain=QQ)
     for f, k in factors:
         if k % 2:
             odd = odd * f
     sign_changes = odd.degree() > 0 and roots_in_open_interval(odd, 0, None) > 0
-    nonneg = e.LC() > 0 and not sign_changes
-    strict = nonneg and e.eval(0) > 0 and roots_in_open_interval(e, 0, None) == 0
-    return nonneg, strict
+    return e.LC() > 0 and not sign_changes
 
 
-def _positive_at_infinity(e: sp.Poly, q: sp.Poly) -> bool:
-    """lim Re Y(jw), w -> inf, is > 0: E and |D|^2 of equal degree (after cancelling)."""
-    if e.is_zero:
+def _strictly_positive(ec: sp.Poly, qc: sp.Poly) -> bool:
+    """inf over w in [0, inf] of Re Y = ec/qc (cancelled) is > 0.
+
+    ec > 0 on [0, inf) (no root there, Sturm) and a positive limit at infinity
+    (equal degrees); qc > 0 there once E >= 0 is known, as a pole of Re Y on the axis
+    would need E to change sign.
+    """
+    if ec.is_zero or ec.eval(0) <= 0 or roots_in_open_interval(ec, 0, None) > 0:
         return False
-    g = sp.gcd(e, q)
-    e, q = e.exquo(g), q.exquo(g)
-    return e.degree() == q.degree() and e.LC() * q.LC() > 0
+    return ec.degree() == qc.degree() and ec.LC() * qc.LC() > 0
 
 
 def _minimum_ratio(e: sp.Poly, q: sp.Poly, w0) -> tuple[float | None, object]:
-    """min over x >= 0 of E(x)/|D(j sqrt x)|^2 = min Re Y(jw), at the real critical points.
+    """min over x >= 0 of e(x)/q(x) (= min Re Y(jw), e/q cancelled) at the real critical points.
 
     Evaluated in the scaled variable x = w0^2 t so that mpmath's root finder sees
     coefficients of moderate size; returns (value, x), with x None when the infimum is
@@ -102,51 +108,42 @@ def _minimum_ratio(e: sp.Poly, q: sp.Poly, w0) -> tuple[float | None, object]:
     """
     if e.is_zero:
         return 0.0, None
-    g = sp.gcd(e, q)
-    e, q = e.exquo(g), q.exquo(g)
     if e.degree() > q.degree() and e.LC() < 0:
         return None, None  # Re Y -> -inf: a polynomial part of degree >= 2
     return _min_ratio_points(e, q, w0)
 
 
 def _min_ratio_points(e: sp.Poly, q: sp.Poly, w0):
-    x0 = w0**2
-    es, qs = scale_variable(e, x0), scale_variable(q, x0)
-    top = max(abs(c) for c in qs.all_coeffs())
-    es, qs = es.quo_ground(top), qs.quo_ground(top)
+    """Exact: the real critical points x > 0 of e/q are isolated (sympy's real-root
+    isolation), refined to 1e-12 relative, and e/q is evaluated there in rationals."""
+    x0 = sp.Rational(w0) ** 2
+    es, qs = scale_variable(e, x0), scale_variable(q, x0)  # x = x0 t keeps the roots near 1
+    candidates = []
+    if qs.eval(0) == 0:  # a pole of Re Y at w = 0 (not PR): Re Y -> sign(E(0)) * inf
+        if es.eval(0) < 0:
+            return None, None
+    else:
+        candidates.append(sp.Integer(0))
     crit = es.diff() * qs - es * qs.diff()
-    with mpmath.workdps(40):
-        ce = [to_mpf(c) for c in es.all_coeffs()]
-        cq = [to_mpf(c) for c in qs.all_coeffs()]
-        if qs.eval(0) == 0:  # pole at s = 0 left in Re Y: Re Y -> sign(E(0)) * inf as w -> 0
-            if es.eval(0) < 0:
-                return None, None
-            candidates = []
-        else:
-            candidates = [mpmath.mpf(0)]
-        if crit.degree() > 0:
-            cc = [to_mpf(c) for c in crit.all_coeffs()]
-            while cc and cc[0] == 0:
-                cc.pop(0)
-            try:
-                roots = mp_roots(cc) if len(cc) > 1 else []
-            except ValueError:
-                roots = []  # only the reported minimum suffers, not the verdict
-            for r in roots:
-                r = mpmath.mpc(r)
-                if r.real > 0 and abs(r.imag) <= 1e-20 * abs(r):
-                    candidates.append(r.real)
-        values = []
-        for t in candidates:
-            qt = mpmath.polyval(cq, t)
-            if qt != 0:
-                values.append((mpmath.polyval(ce, t) / qt, t))
-            elif mpmath.polyval(ce, t) < 0:
-                return None, None
-            # else: a (near-)pole of Re Y, a maximum, not the minimum
-        if es.degree() == qs.degree():
-            values.append((to_mpf(es.LC() / qs.LC()), None))
-        elif es.degree() < qs.degree():
-            values.append((mpmath.mpf(0), None))
-        value, t = min(values, key=lambda vt: vt[0])
-        return float(value), (None if t is None else t * to_mpf(x0))
+    if crit.degree() > 0:
+        crit = crit.sqf_part()
+        for (a, b), _ in crit.intervals(inf=0):
+            if b <= 0:
+                continue
+            if a != b:
+                a, b = crit.refine_root(a, b, eps=b * sp.Rational(1, 10**12))
+            candidates.append((a + b) / 2)
+    values = []
+    for t in candidates:
+        qt = qs.eval(t)
+        if qt != 0:
+            values.append((es.eval(t) / qt, t))
+        elif es.eval(t) < 0:
+            return None, None
+        # else: a (near-)pole of Re Y, a maximum, not the minimum
+    if es.degree() == qs.degree():
+        values.append((es.LC() / qs.LC(), None))
+    elif es.degree() < qs.degree():
+        values.append((sp.Integer(0), None))
+    value, t = min(values, key=lambda vt: vt[0])
+    return float(value), (None if t is None else t * x0)

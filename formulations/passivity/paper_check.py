@@ -76,11 +76,12 @@ def markdown(rows) -> str:
         word = ("yes, strictly" if v["strictly"] else "yes, not strictly") if v["positive_real"] else \
             ("NO" if v["agree"] else "NO (methods disagree)")
         margin = "n/a" if v["margin"] is None else f"{v['margin']:.3g}"
-        low = "n/a" if v["min_re"] is None else f"{v['min_re']:.4g}"
+        where = "inf" if v["at_omega"] is None else f"{v['at_omega']:.4g}"
+        low = "n/a" if v["min_re"] is None else f"{v['min_re']:.4g} at w = {where}"
         return f"{word} | {margin} | {low}"
 
     lines = ["Verdicts at the paper's Table 2 values; margin: KYP margin relative to the peak |Y| of the "
-             "part left after splitting off imaginary-axis poles; min Re Y in S (exact test).", "",
+             "part left after splitting off imaginary-axis poles; min Re Y in S at w in rad/s (exact test).", "",
              "| network | printed coefficients that differ | printed Y = network Y | network: PR | margin | "
              "min Re Y | printed: PR | margin | min Re Y |",
              "|---|---|---|---|---|---|---|---|---|"]

@@ -246,7 +246,8 @@ class Split:
     roots all lie on the imaginary axis (s = 0 included), taken once each;
     ``rest_den = D / lossless_den``. When an imaginary-axis factor is repeated in D
     (``repeated`` non-empty) nothing is split off and ``rest`` is all of Y's
-    strictly proper part.
+    strictly proper part. ``off_axis_den`` is D with every imaginary-axis factor
+    removed at its full multiplicity: it must be strictly Hurwitz.
     """
 
     poly_part: sp.Poly
@@ -255,6 +256,7 @@ class Split:
     rest_num: sp.Poly
     rest_den: sp.Poly
     repeated: tuple[sp.Poly, ...]
+    off_axis_den: sp.Poly
 
     @property
     def improper_degree(self) -> int:
@@ -276,31 +278,35 @@ class Split:
     def of(cls, y: Admittance) -> "Split":
         q, r = sp.div(y.num, y.den)
         one = sp.Poly(1, S, domain=QQ)
-        factors, repeated = imaginary_axis_factors(y.den)
+        factors = imaginary_axis_factors(y.den)
+        off_axis = y.den
+        for f, k in factors:
+            off_axis = off_axis.exquo(f**k)
+        repeated = tuple(f for f, k in factors if k > 1)
         if repeated or not factors:
-            return cls(q, sp.Poly(0, S, domain=QQ), one, r, y.den, tuple(repeated))
+            return cls(q, sp.Poly(0, S, domain=QQ), one, r, y.den, repeated, off_axis)
         g = one
-        for f in factors:
+        for f, _ in factors:
             g = g * f
-        dr = y.den.exquo(g)
-        u, _, h = sp.gcdex(dr, g)  # u*dr + v*g = h = 1 (coprime: factors are simple)
+        u, _, h = sp.gcdex(off_axis, g)  # u*D_r + v*G = h = 1: the axis factors are simple
+        if h.degree() > 0:
+            raise ValueError("imaginary-axis factor not coprime with the rest")  # cannot happen
         n1 = (r * u).rem(g)
-        n2 = (r - n1 * dr).exquo(g)
-        return cls(q, n1, g, n2, dr, ())
+        n2 = (r - n1 * off_axis).exquo(g)
+        return cls(q, n1, g, n2, off_axis, (), off_axis)
 
 
-def imaginary_axis_factors(den: sp.Poly) -> tuple[list[sp.Poly], list[sp.Poly]]:
-    """Irreducible factors of ``den`` with all roots on the imaginary axis.
+def imaginary_axis_factors(den: sp.Poly) -> list[tuple[sp.Poly, int]]:
+    """Irreducible factors of ``den`` with all roots on the imaginary axis, with multiplicity.
 
-    Returns (simple, repeated): factors of multiplicity one, and those of higher
-    multiplicity. A root on the axis is a root of gcd(D(s), D(-s)); an irreducible
-    factor with one root jw also has -jw, so it is even, f(s) = h(s^2), and all its
-    roots are imaginary exactly when h has all its roots in x < 0.
+    A root on the axis is a root of gcd(D(s), D(-s)); an irreducible factor with
+    one root jw also has -jw, so it is even, f(s) = h(s^2), and all its roots are
+    imaginary exactly when h has all its roots in x < 0 (Sturm count).
     """
     g = sp.gcd(den, mirror(den))
     if g.degree() <= 0:
-        return [], []
-    simple, repeated = [], []
+        return []
+    out = []
     for f, _ in sp.factor_list(g)[1]:
         f = sp.Poly(f, S, domain=QQ).monic()
         if not _all_roots_imaginary(f):
@@ -311,8 +317,8 @@ def imaginary_axis_factors(den: sp.Poly) -> tuple[list[sp.Poly], list[sp.Poly]]:
             if not rem.is_zero:
                 break
             k, rest = k + 1, quo
-        (simple if k == 1 else repeated).append(f)
-    return simple, repeated
+        out.append((f, k))
+    return out
 
 
 def _all_roots_imaginary(f: sp.Poly) -> bool:

@@ -195,10 +195,11 @@ def sweep(evaluate, y: Admittance, points_per_decade: int = 40, polish: int = 6)
     }
 
 
-def _refine(evaluate, omega, values, limit: int = 3000, lowest: int = 10):
-    """Re-evaluate precisely every point whose real part looks negative (at most
-    ``limit``), then keep re-evaluating until the ``lowest`` points by Re Y/|Y| and by
-    Re Y are all precise, so that the reported minima are not rounding noise."""
+def _refine(evaluate, omega, values, limit: int = 3000, lowest: int = 5):
+    """Re-evaluate precisely the points whose real part looks negative, worst first (at
+    most ``limit``, and only until one is confirmed), then keep re-evaluating until the
+    ``lowest`` points by Re Y/|Y| and by Re Y are all precise, so that the reported
+    minima are not rounding noise."""
     values = values.copy()
     done = np.zeros(values.size, dtype=bool)
 
@@ -208,8 +209,13 @@ def _refine(evaluate, omega, values, limit: int = 3000, lowest: int = 10):
         return rel, np.nan_to_num(values.real, nan=-np.inf)
 
     rel, _ = keys()
-    todo = np.flatnonzero(rel < -TOL)
-    todo = todo[np.argsort(rel[todo])][:limit]
+    suspects = np.flatnonzero(rel < -TOL)
+    for i in suspects[np.argsort(rel[suspects])][:limit]:
+        values[i] = evaluate.precise(float(omega[i]))
+        done[i] = True
+        if values[i].real < -TOL * abs(values[i]):
+            break  # a confirmed negative real part settles the verdict
+    todo = np.zeros(0, dtype=int)
     for _ in range(50):
         for i in todo:
             values[i] = evaluate.precise(float(omega[i]))

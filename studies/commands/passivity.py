@@ -101,14 +101,14 @@ def _verdict_function(args):
 
 
 def run(args) -> int:
+    if args.values is not None and args.network is None and args.netlist is None:
+        raise UsageError("--values goes with --network or --netlist")
     if args.paper:
         from formulations.passivity import paper_report
 
         report = paper_report()
         emit(args, report, report["markdown"])
         return 0
-    if args.values is not None and args.coeffs is not None:
-        raise UsageError("--values goes with --network or --netlist, not --coeffs")
     if args.time < 0:
         raise UsageError("--time must be >= 0")
     compute = _verdict_function(args)
