@@ -41,7 +41,7 @@ def render(results: dict, quick: bool) -> str:
     parts.append(_bench(results.get("bench")))
     parts.append(_passivity(results.get("table2"), results.get("passivity_paper")))
     parts.append(_generic("Pareto fronts of comfort against tyre load", results.get("pareto")))
-    parts.append(_generic("The paper's remaining analyses", results.get("analyses")))
+    parts.append(_analyses(results.get("analyses")))
     parts.append(_conclusions(results))
     parts.append(_timings(results))
     return "\n\n".join(p for p in parts if p) + "\n"
@@ -121,9 +121,124 @@ def _generic(title, section) -> str:
     return "\n".join(lines)
 
 
+ANALYSIS_TITLES = {
+    "speed_sweep": "Speed sweep (Tables 4 and 5)",
+    "frequency_responses": "Frequency responses (Fig. 7)",
+    "equivalent_damping_ratio": "Equivalent damping ratio (Fig. 8, Eq. 18-23)",
+    "sensitivity_maps": "Sensitivity maps around our Z7 optimum (Figs. 9-12)",
+    "sensitivity_maps_paper_box": "Sensitivity maps over the paper's Table 6 box",
+    "time_domain": "Time-domain responses (Figs. 5 and 6)",
+    "motor_constant_study": "Motor-constant study",
+}
+
+
+def _figures(files) -> list[str]:
+    png = (files or {}).get("png")
+    paths = png if isinstance(png, list) else [png] if png else []
+    return [f"![{p.rsplit('/', 1)[-1]}]({p})" for p in paths]
+
+
+def _analyses(section) -> str:
+    if not section:
+        return ""
+    lines = ["# The paper's remaining analyses"]
+    for key, title in ANALYSIS_TITLES.items():
+        a = section.get(key)
+        if not a:
+            continue
+        lines += ["", f"## {title}", ""]
+        formatter = globals().get(f"_fmt_{key}")
+        if formatter:
+            lines += formatter(a)
+        for f in a.get("findings", []) if isinstance(a.get("findings"), list) else []:
+            lines.append(f"* {f}")
+        lines += [""] + _figures(a.get("files"))
+    return "\n".join(lines)
+
+
+def _ratio(r, k):
+    return "-" if not r or r.get(k) is None else f"{r[k]:.4f}"
+
+
+def _fmt_speed_sweep(a) -> list[str]:
+    lines = ["Ratios to Z0 at each speed (\"fixed\" = the 20 m/s design evaluated at that speed, as the paper does; "
+             "\"re-optimised\" = solved again at that speed).", "",
+             "| speed (m/s) | suspension | mode | BA | SWS | DTL | feasible | paper BA | paper SWS | paper DTL |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in a.get("rows", []):
+        pr = r.get("paper_ratios")
+        lines.append(f"| {r['speed_m_s']:g} | {r['suspension']} | {r['mode']} | {_ratio(r.get('ratios'), 'BA')} | "
+                     f"{_ratio(r.get('ratios'), 'SWS')} | {_ratio(r.get('ratios'), 'DTL')} | "
+                     f"{'yes' if r.get('feasible') else 'no'} | {_ratio(pr, 'BA')} | {_ratio(pr, 'SWS')} | "
+                     f"{_ratio(pr, 'DTL')} |")
+    return lines
+
+
+def _fmt_time_domain(a) -> list[str]:
+    lines = ["| speed (m/s) | suspension | output | simulated RMS | H2 RMS | standard error | agrees |",
+             "|---|---|---|---|---|---|---|"]
+    for speed, d in a.get("speeds", {}).items():
+        for label, r in d["models"].items():
+            for k in ("BA", "SWS", "DTL"):
+                lines.append(f"| {speed} | {label} | {k} | {r['simulated_rms'][k]:.5g} | {r['h2_rms'][k]:.5g} | "
+                             f"{r['standard_error'][k]:.2g} | {'yes' if r['agrees'] else 'NO'} |")
+    return lines
+
+
+def _fmt_motor_constant_study(a) -> list[str]:
+    z = a.get("z0_star", {})
+    lines = [f"Z0* (independent of k_t k_e): J = {z.get('J', float('nan')):.4f}.", "",
+             "| network | best J over the sweep | beats Z0* by 5% at k_t k_e | by 10% at |", "|---|---|---|---|"]
+    for n, v in a.get("networks", {}).items():
+        cells = []
+        for m in ("5%", "10%"):
+            c = v.get("beats_z0_star_by", {}).get(m)
+            if isinstance(c, dict):
+                br = c.get("bracket")
+                cells.append(f"{c['motor_constant']:.3g}" + (f" (in {br[0]:.3g}-{br[1]:.3g})" if br and not c.get("interpolated") else ""))
+            else:
+                cells.append(str(c))
+        best = v.get("best_J")
+        lines.append(f"| {n} | {'-' if best is None else format(best, '.4f')} | {cells[0]} | {cells[1]} |")
+    return lines
+
+
 def _conclusions(results) -> str:
     lines = ["# What reproduces and what does not", ""]
-    lines += results.get("conclusions", {}).get("lines", [])
+    cal = results.get("calibration")
+    if cal:
+        worst = max(abs(100 * (r["model"][k] / r["paper"][k] - 1)) for r in cal["rows"] for k in ("BA", "SWS", "DTL"))
+        lines.append(f"* **Baseline Z0: reproduces to {worst:.1f}%.** Two unstated quantities (c_pas, q) fitted to "
+                     "nine numbers; the model keeps DTL below the paper's by the same few per cent at every speed.")
+    t2 = results.get("table2")
+    if t2:
+        rows = {r["network"]: r for r in t2["rows"]}
+        feas = [n for n, r in rows.items() if n != "Z0*" and r.get("feasible")]
+        infeas = [n for n, r in rows.items() if n != "Z0*" and not r.get("feasible")]
+        star = rows.get("Z0*")
+        lines.append("* **The paper's Table 2 values do not reproduce Table 3.** In SI with k_t k_e = 0.98 its "
+                     "resistors (600-950 ohm) are dampers of about 0.001 N s/m: every network at the paper's values "
+                     "is all but undamped, with RMS values orders of magnitude above Table 3.")
+        if infeas:
+            lines.append(f"* **Feasibility:** {', '.join(infeas)} have no design that is as good as Z0 on BA and SWS "
+                         "inside the paper's box (they are capacitive or only weakly resistive at the body mode); "
+                         f"the paper reports improvements for all nine. Feasible: {', '.join(feas)}.")
+        if star and feas:
+            best = min(feas, key=lambda n: rows[n]["J"])
+            lines.append(f"* **Most of the gain is the damper, not the network.** The best network ({best}) reaches "
+                         f"J = {rows[best]['J']:.4f} (DTL {100 * (rows[best]['J'] - 1):+.2f}% against Z0), but Z0*, "
+                         f"the plain damper retuned to c = {star['values']['c']:.0f} N s/m by the same problem, already "
+                         f"reaches J = {star['J']:.4f} ({100 * (star['J'] - 1):+.2f}%). The paper's Z7 claim (-10.76%) "
+                         "is about what retuning the damper alone gives.")
+    b = results.get("bench")
+    if b:
+        sv = b["summary"]["solvers"]
+        lines.append("* **Solvers:** " + "; ".join(
+            f"{k} succeeds on {v['success_rate']:.0%} of solvable runs" for k, v in sv.items()) +
+            ". The paper's pattern search with an extreme barrier stalls on the active BA constraint.")
+    lines.append("* **Misprints** (listed above) do not change the physics once the derived admittances are used.")
+    lines.append("* **Figures 8-12** are reproduced in shape only around our own optimum; around the paper's Table 6 "
+                 "box the responses are those of an all but undamped loop (see the analyses section).")
     return "\n".join(lines)
 
 

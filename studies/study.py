@@ -115,9 +115,43 @@ def section_pareto(out, quick, progress, results) -> dict:
 
 
 def section_analyses(out, quick, progress, results) -> dict:
-    try:
-        from . import analyses
-    except ImportError:
-        return {"skipped": "studies.analyses not available"}
-    optimised = {r["network"]: r["values"] for r in results["table2"]["rows"] if r.get("feasible")}
-    return analyses.run_all(out / "analyses", optimised, quick=quick, progress=progress)
+    from . import analyses as an
+
+    budget = an.BUDGETS["quick" if quick else "full"]
+    rows = results["table2"]["rows"]
+    # infeasible networks keep their least-violating design so that Figs. 7-8 can still show them
+    designs = {r["network"]: r["values"] for r in rows if r.get("values") and r["network"].startswith("Z")
+               and r["network"] != "Z0*"}
+    d = out / "analyses"
+    parts = {
+        "speed_sweep": lambda: an.speed_sweep({"Z7": designs["Z7"]}, out_dir=d / "speed_sweep", progress=progress,
+                                             **budget["speed_sweep"]),
+        "frequency_responses": lambda: an.frequency_responses(
+            optimised=designs, out_dir=d / "frequency", labels=tuple(k for k in ("Z0", "Z0*", "Z1", "Z3", "Z7")
+                                                                    if k in designs or k.startswith("Z0")),
+            **budget["frequency_responses"]),
+        "equivalent_damping_ratio": lambda: an.equivalent_damping_ratio(
+            designs, networks=tuple(k for k in ("Z1", "Z3", "Z7") if k in designs), out_dir=d / "damping_ratio",
+            **budget["equivalent_damping_ratio"]),
+        "sensitivity_maps": lambda: an.sensitivity_maps(designs["Z7"], out_dir=d / "sensitivity", progress=progress,
+                                                       **budget["sensitivity_maps"]),
+        "sensitivity_maps_paper_box": lambda: an.sensitivity_maps(
+            __import__("formulations.paper", fromlist=["TABLE2_SI"]).TABLE2_SI["Z7"], out_dir=d / "sensitivity_paper",
+            progress=progress, **budget["sensitivity_maps"]),
+        "time_domain": lambda: an.time_domain(optimised=designs, out_dir=d / "time_domain", progress=progress,
+                                             **budget["time_domain"]),
+        "motor_constant_study": lambda: an.motor_constant_study(out_dir=d / "motor_constant", progress=progress,
+                                                               **budget["motor_constant_study"]),
+    }
+    return {name: _relative(fn(), out) for name, fn in parts.items()}
+
+
+def _relative(obj, root: Path):
+    """Paths inside ``root`` written relative to it, so the report's links work from any clone."""
+    if isinstance(obj, dict):
+        return {k: _relative(v, root) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_relative(v, root) for v in obj]
+    if isinstance(obj, str) and obj.startswith(str(root)):
+        return str(Path(obj).relative_to(root))
+    return obj
