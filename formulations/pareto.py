@@ -30,7 +30,7 @@ interface.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -191,6 +191,39 @@ def pareto_problem(network: str | None, speed_m_s: float = 20.0, noise_intensity
     from .networks import resolve
 
     return ParetoProblem(Table2(QuarterCar(resolve(network)), **kwargs), network)
+
+
+def damper_paths(netlist) -> list[tuple[str, ...]]:
+    """Simple a-b paths (element names) through a resistor and no capacitor.
+
+    Through the motor a capacitor is an inerter of at most k_t k_e * 0.8 F (about 0.8 kg):
+    a resistor in series with one cannot damp the body. A network with no such path has no
+    damping path at body frequencies, so it cannot meet SWS <= SWS_pas.
+
+    >>> from .networks import resolve
+    >>> damper_paths(resolve("Z7"))
+    [('R', 'L2', 'L1')]
+    >>> damper_paths(resolve("Z1"))
+    []
+    """
+    elements = list(netlist.elements)
+    out = []
+
+    def walk(node, used_nodes, path):
+        if node == "b":
+            kinds = {elements[i].kind for i in path}
+            if "R" in kinds and "C" not in kinds:
+                out.append(tuple(elements[i].name for i in path))
+            return
+        for i, e in enumerate(elements):
+            if i in path or node not in (e.node_p, e.node_n):
+                continue
+            nxt = e.node_n if e.node_p == node else e.node_p
+            if nxt not in used_nodes:
+                walk(nxt, used_nodes | {nxt}, path + [i])
+
+    walk("a", {"a"}, [])
+    return out
 
 
 def nondominated(points) -> np.ndarray:

@@ -73,7 +73,7 @@ import numpy as np
 
 from formulations import paper
 from formulations.networks import PRESETS
-from formulations.pareto import OBJECTIVES, ParetoProblem, nondominated, pareto_problem
+from formulations.pareto import OBJECTIVES, ParetoProblem, damper_paths, nondominated, pareto_problem
 from formulations.quartercar import OUTPUTS
 from solvers import SOLVERS, BaseProblem, Evaluation, Result
 from solvers.result import jsonable
@@ -394,6 +394,9 @@ def network_front(pp: ParetoProblem, points: int = DEFAULTS["points"], client=No
                       key=lambda r: r.g[-1], default=None)
         note = (f"no feasible point: SWS <= SWS_pas is not met from any start (least SWS/SWS_pas found "
                 f"{least:.4g})" if least is not None else "no feasible point: no start gave a stable loop")
+        if not damper_paths(pp.table2.model.network):
+            note += ("; structurally so: every a-b path through the resistor also passes a capacitor, i.e. an "
+                     "inerter of at most k_t k_e * 0.8 F (about 0.8 kg) in series with the damper")
         extra = {"infeasible": note, "least_SWS_ratio": least,
                  "closest": None if closest is None else _point(pp, closest.x, None, closest.status, "ipopt",
                                                                 closest.seed, "closest to feasible"),
@@ -842,7 +845,7 @@ def markdown(run: dict) -> str:
                      f"{r['wall_s']:.1f} |")
     notes = [f"* {name}: {f['infeasible']}." for name, f in run["fronts"].items() if f.get("infeasible")]
     if notes:
-        lines += ["", "Networks without a front (no element values in the box meet SWS <= SWS_pas):", *notes]
+        lines += ["", "Networks without a front (no element values found in the box meet SWS <= SWS_pas):", *notes]
     return "\n".join(lines)
 
 
@@ -931,12 +934,14 @@ def plot(path, fronts: dict, speed: float, title: str | None = None) -> Path:
         if f.get("paper_point"):
             q = f["paper_point"]["rms"]
             ax.plot(q["BA"], q["DTL"], "*", ms=13, color="k")
+            c_best = f["paper_point"]["values"]["c"]
             handles.append(Line2D([], [], ls="", marker="*", ms=12, color="k",
-                                  label=f"best damper for the Table 2 problem, c = {q and f['paper_point']['values']['c']:.0f}"))
+                                  label=f"best damper for the Table 2 problem, c = {c_best:.0f} N s/m"))
         if "Z0" in printed:
             ax.plot(printed["Z0"]["BA"], printed["Z0"]["DTL"], "X", ms=9, color="k", mfc="w")
         ax.axvline(b["BA"], color="0.6", ls=":", lw=1)
-    handles += [Line2D([], [], ls="", marker="*", ms=12, color="0.6", mec="k", label="ours: Table 2 problem (eps = BA_pas)"),
+    handles += [Line2D([], [], ls="", marker="*", ms=12, color="0.6", mec="k",
+                       label="ours: Table 2 problem (eps = BA_pas)"),
                 Line2D([], [], ls="", marker="X", ms=9, color="0.6", mec="k", label="paper's Table 3 (printed RMS)")]
     ax.legend(handles=handles, fontsize=7.5, loc="upper right", ncol=1 if len(handles) < 10 else 2)
     ax.set_xlabel("RMS body acceleration BA (m/s$^2$)")

@@ -164,6 +164,7 @@ def test_network_without_feasible_point_gives_empty_front():
     front = P.network_front(pareto_problem("Z1"), client=None, **{**SMALL, "anchor_starts": 2})
     assert front["points"] == [] and front["hypervolume"] == 0.0
     assert "no feasible point" in front["infeasible"] and front["least_SWS_ratio"] > 1
+    assert "structurally" in front["infeasible"]
 
 
 def test_nsga2_peer_feasible_nondominated():
