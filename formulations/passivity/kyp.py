@@ -65,6 +65,9 @@ def test(split: Split, real: Realisation | None) -> dict:
         return {"status": "not attempted", "feasible": False, "margin": None,
                 "p_min": None, "residual": None, "order": None, "b": float(split.b),
                 "reason": "; ".join(problems)}
+    if real.unstable:
+        p = max(real.unstable, key=lambda z: z.real)
+        problems.append(f"pole in the closed right half-plane at s = {p:.4g} (remainder realisation)")
     for omega, r in real.residues:
         if not (r.real > 0 and abs(r.imag) <= IMAG_TOL * abs(r)):
             problems.append(f"residue {r:.3g} at the imaginary-axis pole w = {omega:.4g} rad/s")

@@ -56,6 +56,7 @@ class Realisation:
     residues: list = field(default_factory=list)
     truncated: int = 0
     truncation_bound: float = 0.0
+    unstable: list = field(default_factory=list)  # poles (rad/s) of the remainder with Re >= 0
 
     @property
     def order(self) -> int:
@@ -102,6 +103,8 @@ def realise(split: Split) -> Realisation:
         parts = _partial_fractions([to_mpf(c) / lc for c in nz.all_coeffs()],
                                    [_poly_from_roots(c) for c in clusters])
         blocks = []
+        # the LMI's slack tau would pass a pole just right of the axis: keep them explicit
+        unstable = [complex(r * to_mpf(w_ref)) for r in roots if mpmath.re(r) >= 0]
         for cluster, (nk, dk) in zip(clusters, parts):
             mags = [abs(r) for r in cluster if r != 0]
             v = _power_of_two(mpmath.exp(sum(mpmath.log(m) for m in mags) / len(mags))) if mags else mpmath.mpf(1)
@@ -109,17 +112,22 @@ def realise(split: Split) -> Realisation:
     gain = _peak_gain(blocks, d)
     root = np.sqrt(gain)
     blocks = [Block(b.A, b.B / root, b.C / root, b.v, b.balanced, b.hankel / gain) for b in blocks]
-    blocks, dropped, bound = _truncate(blocks)
-    return Realisation(tuple(blocks), d / gain, float(w_ref), gain, residues, dropped, bound)
+    blocks, dropped, bound = _truncate(blocks, [_is_stable(b) for b in blocks])
+    return Realisation(tuple(blocks), d / gain, float(w_ref), gain, residues, dropped, bound, unstable)
 
 
-def _truncate(blocks):
+def _is_stable(b: Block) -> bool:
+    return b.balanced or bool(np.all(np.linalg.eigvals(b.A).real < 0))
+
+
+def _truncate(blocks, stable):
     """Drop states that cannot move the margin: balanced states with Hankel value below
     TRUNCATE (error <= 2 sigma in peak gain, by the balanced-truncation bound) and
-    unbalanced blocks whose own peak gain is below TRUNCATE. Such states only make
-    the LMI degenerate: their block of P is then free over many decades."""
+    stable unbalanced blocks whose own peak gain is below TRUNCATE. Such states only
+    make the LMI degenerate: their block of P is then free over many decades. An
+    unstable block is always kept, however small: it is not positive real."""
     kept, dropped, bound = [], 0, 0.0
-    for b in blocks:
+    for b, is_stable in zip(blocks, stable):
         if b.balanced:
             keep = b.hankel > TRUNCATE
             bound += 2 * float(b.hankel[~keep].sum())
@@ -128,7 +136,7 @@ def _truncate(blocks):
                 kept.append(Block(b.A[np.ix_(keep, keep)], b.B[keep], b.C[:, keep], b.v, True, b.hankel[keep]))
         else:
             peak = _peak_gain([b], 0.0) if b.A.size else 0.0
-            if peak < TRUNCATE:
+            if is_stable and peak < TRUNCATE:
                 bound += peak
                 dropped += b.A.shape[0]
             else:
