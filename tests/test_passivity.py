@@ -142,6 +142,26 @@ def test_all_elements_at_1e9_coefficients_span_1e_45():
     _assert_pr(check_coefficients([repr(float(c)) for c in num], [repr(float(c)) for c in den]))
 
 
+@pytest.mark.parametrize("values", [
+    {"C1": 1e-9, "C2": 1e-9, "R": 1000.0, "L1": 1e-9, "L2": 1e-9},
+    {"C1": 0.8, "C2": 0.8, "R": 1e-9, "L1": 1e-9, "L2": 1e-9},
+    {"C1": 1e-9, "C2": 0.8, "R": 1000.0, "L1": 0.8, "L2": 1e-9},
+])
+def test_badly_scaled_float_coefficients(values):
+    net = Netlist.parse(Z7)
+    num, den = _coefficients(net, values)
+    magnitudes = [abs(float(c)) for c in num + den if c]
+    assert max(magnitudes) / min(magnitudes) > 1e20
+    _assert_pr(check_coefficients(num, den))  # exact coefficients
+    text = lambda cs: [repr(float(c)) for c in cs]  # as a user would type them
+    _assert_rejected(check_coefficients(*(text(c) for c in _coefficients(net, values, flip=("R",)))))
+    # Rounded to doubles, a network whose Re Y touches 0 may become very slightly
+    # non-PR: the exact test then says no, and the evidence shows how slightly
+    v = check_coefficients(text(num), text(den))
+    assert v["positive_real"] or (v["methods"]["kyp"]["feasible"] and v["methods"]["sweep"]["min_rel"] > -1e-6
+                                  and "rounding" in v["reason"])
+
+
 def test_lossless_lc_is_positive_real_but_not_strictly():
     v = check_netlist(Netlist.parse("a-b:L1 a-c:C1 c-b:L2"), {"L1": 0.1, "C1": 0.01, "L2": 0.3})
     _assert_pr(v)

@@ -44,7 +44,7 @@ def test(y: Admittance) -> dict:
     q = even_part_in_x(y.den * mirror(y.den))
     nonneg = _nonnegative(e)
     if not nonneg:
-        failures.append("Re Y(jw) < 0 in some band (even polynomial changes sign on x > 0)")
+        failures.append("Re Y(jw) < 0 for some w (the even polynomial E(x) is negative somewhere on x > 0)")
     # Re Y = E/Q with Q = |D(jw)|^2; both vanish at imaginary-axis poles, so cancel first
     if e.is_zero:
         ec, qc = e, sp.Poly(1, S, domain=QQ)

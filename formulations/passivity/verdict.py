@@ -18,9 +18,26 @@ from .sweep import NetlistEvaluator, PolynomialEvaluator, sweep
 
 
 def check_admittance(y: Admittance, evaluate=None) -> dict:
-    """Verdict for an exact admittance; ``evaluate(omega) -> Y(j omega)`` feeds the sweep.
+    """Positive-real verdict for an exact admittance.
 
-    Without ``evaluate`` the sweep evaluates the cancelled num/den in floating point.
+    Parameters
+    ----------
+    y : Admittance
+        Exact Y = num/den (common factors already cancelled).
+    evaluate : PolynomialEvaluator or NetlistEvaluator, optional
+        Independent evaluation of Y(jw) for the sweep; default: the cancelled num/den.
+
+    Returns
+    -------
+    dict
+        ``positive_real`` (all three methods say yes), ``strictly`` (input-strictly
+        passive, from the exact test), ``agree``, ``margin`` (the KYP margin: min Re Y
+        of the remainder over its peak |Y|, see :mod:`.kyp`), ``reason`` (one line),
+        ``methods`` with ``kyp`` (``status``, ``feasible``, ``margin``, ``p_min``, ...),
+        ``algebraic`` (``ok``, ``strict``, ``min_even_poly`` = min Re Y in S,
+        ``at_omega``; None means w -> inf) and ``sweep`` (``ok``, ``min_re`` in S,
+        ``at_omega`` in rad/s, ...), and ``admittance`` (cancelled float coefficients,
+        highest power first, den monic).
     """
     if evaluate is None:
         evaluate = PolynomialEvaluator(y.num, y.den, y.frequency_scale)
@@ -124,7 +141,13 @@ def _reason(positive_real, strictly, agree, votes, k, alg, sw) -> str:
         f"sweep {'yes' if votes['sweep'] else 'no'} ({sw['reason']}; min Re Y {sw['min_re']:.3g} at "
         f"w = {sw['at_omega']:.4g}, min Re Y/|Y| {sw['min_rel']:.3g})",
     ]
-    return "methods disagree, so not confirmed positive real: " + "; ".join(evidence)
+    text = "methods disagree, so not confirmed positive real: " + "; ".join(evidence)
+    only_re = not votes["algebraic"] and alg["reason"].startswith("Re Y(jw) < 0") and ";" not in alg["reason"]
+    if votes["kyp"] and only_re and sw["min_rel"] > -1e-6 and (sw["ok"] or sw["reason"].startswith("Re Y < 0")
+                                                               and ";" not in sw["reason"]):
+        text += (f". A violation this small (Re Y/|Y| >= {sw['min_rel']:.2g}) is what rounding the coefficients "
+                 "of a function whose Re Y touches 0 produces; the exact test judges the coefficients as given")
+    return text
 
 
 def _lossless(alg) -> bool:
