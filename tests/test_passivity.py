@@ -11,7 +11,8 @@ import sympy as sp
 
 from formulations.netlist import Netlist
 from formulations.passivity import check_coefficients, check_netlist, verdict_for_values
-from formulations.passivity.rational import S, Admittance, even_part_in_x, exact, is_hurwitz, roots_in_open_interval
+from formulations.passivity.polynomials import S, even_part_in_x, exact, is_hurwitz, roots_in_open_interval
+from formulations.passivity.rational import Admittance
 from studies.cli import main
 
 from exact_reference import hurwitz as reference_hurwitz

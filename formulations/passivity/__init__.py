@@ -2,6 +2,7 @@
 
 Modules, one concept each:
 
+* :mod:`.polynomials` exact polynomial helpers (Routh, Sturm, even part, scaling)
 * :mod:`.rational`    exact Y (QQ coefficients), cancellation, pole split
 * :mod:`.realisation` minimal, balanced, frequency- and gain-scaled state space
 * :mod:`.kyp`         positive-real lemma LMI, cvxpy + Clarabel

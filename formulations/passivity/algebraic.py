@@ -22,7 +22,8 @@ import math
 
 import sympy as sp
 
-from .rational import QQ, S, Admittance, even_part_in_x, is_hurwitz, mirror, roots_in_open_interval, scale_variable
+from .polynomials import QQ, S, even_part_in_x, is_hurwitz, mirror, roots_in_open_interval, scale_variable
+from .rational import Admittance
 
 
 def test(y: Admittance) -> dict:

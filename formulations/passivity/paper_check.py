@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .rational import S, Admittance, exact
+from .polynomials import S, exact
+from .rational import Admittance
 from .sweep import PolynomialEvaluator
 from .verdict import check_admittance, check_netlist
 

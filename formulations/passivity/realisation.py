@@ -22,9 +22,9 @@ from dataclasses import dataclass, field
 
 import mpmath
 import numpy as np
-import sympy as sp
 
-from .rational import Split, mp_roots, root_scale, scale_variable, to_mpf
+from .polynomials import mp_roots, root_scale, scale_variable, to_mpf
+from .rational import Split
 
 DPS = 60
 #: consecutive pole magnitudes further apart than this start a new cluster

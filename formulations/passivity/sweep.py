@@ -20,7 +20,8 @@ import mpmath
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .rational import Admittance, mp_roots, scale_variable, to_mpf
+from .polynomials import mp_roots, scale_variable, to_mpf
+from .rational import Admittance
 
 #: Re Y / |Y| below -TOL (after the 40-digit re-evaluation) is a negative real part
 TOL = 1e-9

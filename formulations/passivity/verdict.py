@@ -12,7 +12,8 @@ from __future__ import annotations
 import mpmath
 
 from . import algebraic, kyp
-from .rational import Admittance, poly
+from .polynomials import poly
+from .rational import Admittance
 from .realisation import realise
 from .sweep import NetlistEvaluator, PolynomialEvaluator, sweep
 
@@ -126,7 +127,7 @@ def _connected_part(netlist):
 
 def _reason(positive_real, strictly, agree, votes, k, alg, sw) -> str:
     if positive_real:
-        where = "" if alg["at_omega"] is None else f" at w = {alg['at_omega']:.4g} rad/s"
+        where = " as w -> inf" if alg["at_omega"] is None else f" at w = {alg['at_omega']:.4g} rad/s"
         if strictly:
             return (f"positive real, strictly: min Re Y = {alg['min_even_poly']:.4g} S{where}; "
                     f"all three methods agree (KYP margin {k['margin']:.3g})")

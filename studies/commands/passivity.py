@@ -37,7 +37,7 @@ def register(sub):
 
 def parse_coeffs(spec: str) -> tuple[list[str], list[str]]:
     """``"num=1,2;den=3,4"`` -> (["1", "2"], ["3", "4"]); one-line ValueError on bad input."""
-    from formulations.passivity.rational import exact
+    from formulations.passivity.polynomials import exact
 
     parts = {}
     for item in (spec or "").split(";"):
