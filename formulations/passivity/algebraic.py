@@ -127,13 +127,7 @@ def _min_ratio_points(e: sp.Poly, q: sp.Poly, w0):
         candidates.append(sp.Integer(0))
     crit = es.diff() * qs - es * qs.diff()
     if crit.degree() > 0:
-        crit = crit.sqf_part()
-        for (a, b), _ in crit.intervals(inf=0):
-            if b <= 0:
-                continue
-            if a != b:
-                a, b = crit.refine_root(a, b, eps=b * sp.Rational(1, 10**12))
-            candidates.append((a + b) / 2)
+        candidates += _positive_roots(crit)
     values = []
     for t in candidates:
         qt = qs.eval(t)
@@ -142,9 +136,24 @@ def _min_ratio_points(e: sp.Poly, q: sp.Poly, w0):
         elif es.eval(t) < 0:
             return None, None
         # else: a (near-)pole of Re Y, a maximum, not the minimum
+    if not es.is_zero:  # exact zeros of E on x > 0: Re Y touches 0 there (a double root when PR)
+        values += [(sp.Integer(0), t) for t in _positive_roots(es)]
     if es.degree() == qs.degree():
         values.append((es.LC() / qs.LC(), None))
     elif es.degree() < qs.degree():
         values.append((sp.Integer(0), None))
     value, t = min(values, key=lambda vt: vt[0])
     return float(value), (None if t is None else t * x0)
+
+
+def _positive_roots(p: sp.Poly) -> list:
+    """The real roots x > 0 of ``p``, isolated exactly and refined to 1e-12 relative (rationals)."""
+    p = p.sqf_part()
+    out = []
+    for (a, b), _ in p.intervals(inf=0):
+        if b <= 0:
+            continue
+        if a != b:
+            a, b = p.refine_root(a, b, eps=b * sp.Rational(1, 10**12))
+        out.append((a + b) / 2)
+    return out
