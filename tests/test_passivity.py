@@ -278,11 +278,22 @@ def test_sweep_matches_control_frequency_response(num, den):
     assert v["methods"]["sweep"]["min_re"] == pytest.approx(v["methods"]["algebraic"]["min_even_poly"], abs=1e-5)
 
 
-@pytest.mark.parametrize("num, den", CONTROL_CASES)
+@pytest.mark.parametrize("num, den", CONTROL_CASES[:-1])
 def test_matches_control_ispassive(num, den):
     control = pytest.importorskip("control")
     pytest.importorskip("cvxopt")  # control.ispassive solves its LMI with cvxopt
     assert control.ispassive(control.tf(num, den)) == check_coefficients(num, den)["positive_real"]
+
+
+def test_control_ispassive_misses_a_narrow_band_violation():
+    """python-control's LMI tolerance accepts Re Y < 0 over a band 2e-6 wide; the exact test does not."""
+    control = pytest.importorskip("control")
+    pytest.importorskip("cvxopt")
+    num, den = CONTROL_CASES[-1]
+    ours = check_coefficients(num, den)
+    assert control.ispassive(control.tf(num, den)) is True
+    assert ours["positive_real"] is False
+    assert ours["methods"]["algebraic"]["min_even_poly"] < 0 and ours["methods"]["sweep"]["min_re"] < 0
 
 
 # -- CLI ---------------------------------------------------------------------------------------
