@@ -174,6 +174,39 @@ def _fmt_speed_sweep(a) -> list[str]:
     return lines
 
 
+def _fmt_frequency_responses(a) -> list[str]:
+    lines = [f"Gain per {a.get('per', 'unit input')} relative to Z0 at selected frequencies.", "",
+             "| suspension | output | " + " | ".join(f"{f} Hz" for f in next(iter(a["summary"].values()))["BA"]["relative_to_Z0"])
+             + " | peak (Hz) |", "|---|---|" + "---|" * (len(next(iter(a["summary"].values()))["BA"]["relative_to_Z0"]) + 1)]
+    for label, outs in a.get("summary", {}).items():
+        for k in ("BA", "SWS", "DTL"):
+            o = outs[k]
+            lines.append(f"| {label} | {k} | " + " | ".join(f"{v:.3f}" for v in o["relative_to_Z0"].values())
+                         + f" | {o['peak_hz']:.2f} |")
+    return lines
+
+
+def _fmt_sensitivity_maps(a) -> list[str]:
+    t = a.get("throughput", {})
+    lines = [f"Batched evaluation: {t.get('batched_evals_per_s', 0):.0f} evaluations/s against "
+             f"{t.get('serial_numpy_evals_per_s', 0):.0f}/s one by one ({t.get('speedup', 0):.1f}x).", "",
+             "| pair | paper figure | BA range | SWS range | DTL range | trends | unstable points |", "|---|---|---|---|---|---|---|"]
+    for pair, m in a.get("maps", {}).items():
+        rr = m["relative_range"]
+        trends = "; ".join(f"{axis.removeprefix('trend_along_')}: " + ", ".join(f"{k} {v}" for k, v in m[axis].items())
+                           for axis in m if axis.startswith("trend_along_"))
+        lines.append(f"| {pair} | {m.get('figure', '')} | {rr['BA']:.2%} | {rr['SWS']:.2%} | {rr['DTL']:.2%} | "
+                     f"{trends} | {m.get('unstable_points', 0)} |")
+    r = a.get("R_sweep", {})
+    if r.get("trend"):
+        lines += ["", "One-dimensional sweep of R (Fig. 12): " + ", ".join(f"{k} {v}" for k, v in r["trend"].items()) + "."]
+    return lines
+
+
+def _fmt_sensitivity_maps_paper_box(a) -> list[str]:
+    return _fmt_sensitivity_maps(a)
+
+
 def _fmt_time_domain(a) -> list[str]:
     lines = ["| speed (m/s) | suspension | output | simulated RMS | H2 RMS | standard error | agrees |",
              "|---|---|---|---|---|---|---|"]
