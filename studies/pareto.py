@@ -75,7 +75,7 @@ from formulations import paper
 from formulations.networks import PRESETS
 from formulations.pareto import OBJECTIVES, ParetoProblem, damper_paths, nondominated, pareto_problem
 from formulations.quartercar import OUTPUTS
-from solvers import SOLVERS, BaseProblem, Evaluation, Result
+from solvers import SOLVERS, Result
 from solvers.result import jsonable
 
 from .problems import SuspensionProblem
@@ -106,20 +106,8 @@ class ScalarisedProblem(SuspensionProblem):
     """A :class:`formulations.pareto.Scalarised` problem behind the solvers' interface."""
 
     def __init__(self, label: str, scalarised):
-        t2 = scalarised.problem.table2
-        BaseProblem.__init__(self, f"pareto:{label}:{scalarised.tag}", t2.lower_log10, t2.upper_log10,
-                             len(scalarised.constraint_names))
-        self.label, self.table2, self.scalarised = label, t2, scalarised
-
-    def _evaluate(self, x):
-        rms = self.table2.rms(x)
-        if rms is None:
-            return Evaluation.undefined(self.n_constraints)
-        f, g = self.scalarised.objective_and_constraints(rms)
-        return Evaluation(f, g, True)
-
-    def _build_casadi(self):
-        return self.scalarised.casadi_nlp()
+        super().__init__(label, scalarised.problem.table2, scalarised, f"pareto:{label}:{scalarised.tag}")
+        self.scalarised = scalarised
 
 
 def provenance(pp: ParetoProblem) -> dict:

@@ -10,21 +10,28 @@ from solvers.problem import BaseProblem, Evaluation
 
 
 class SuspensionProblem(BaseProblem):
-    """min DTL/DTL_pas s.t. BA, SWS, DTL ratios <= 1, in log10 element values."""
+    """min DTL/DTL_pas s.t. BA, SWS, DTL ratios <= 1, in log10 element values.
 
-    def __init__(self, label: str, table2: Table2):
-        super().__init__(f"table2:{label}", table2.lower_log10, table2.upper_log10, len(CONSTRAINTS))
+    ``spec`` swaps in another objective over the same RMS values (e.g. an epsilon-constrained
+    Pareto point): anything with ``constraint_names``, ``objective_and_constraints(rms)`` and
+    ``casadi_nlp()``; by default the Table 2 problem itself.
+    """
+
+    def __init__(self, label: str, table2: Table2, spec=None, name: str | None = None):
+        self.spec = spec if spec is not None else table2
+        super().__init__(name or f"table2:{label}", table2.lower_log10, table2.upper_log10,
+                         len(getattr(self.spec, "constraint_names", CONSTRAINTS)))
         self.label, self.table2 = label, table2
 
     def _evaluate(self, x):
         rms = self.table2.rms(x)
         if rms is None:
             return Evaluation.undefined(self.n_constraints)
-        f, g = self.table2.objective_and_constraints(rms)
+        f, g = self.spec.objective_and_constraints(rms)
         return Evaluation(f, g, True)
 
     def _build_casadi(self):
-        return self.table2.casadi_nlp()
+        return self.spec.casadi_nlp()
 
     def provenance(self) -> dict:
         t = self.table2
