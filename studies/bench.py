@@ -17,8 +17,13 @@ SUCCESS_RTOL = 1e-4
 
 
 def run_all(networks, solvers, seeds, out_dir, scheduler=None, budgets=None, speed_m_s=20.0,
-            progress=True, multistart_starts=8) -> list[dict]:
+            progress=True, multistart_starts=8, noise_intensity=None, baseline_damping=None) -> list[dict]:
     """Run every (network, solver, seed); finished runs are read back from ``out_dir/runs.jsonl``."""
+    from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
+    from formulations.road import DEFAULT_NOISE_INTENSITY
+
+    q = noise_intensity or DEFAULT_NOISE_INTENSITY
+    c = baseline_damping or DEFAULT_BASELINE_DAMPING_NS_PER_M
     budgets = {**DEFAULT_BUDGETS, **(budgets or {})}
     store = RunStore(Path(out_dir) / "runs.jsonl")
     todo = [(n, s, k) for n in networks for s in solvers for k in range(seeds)]
@@ -26,14 +31,14 @@ def run_all(networks, solvers, seeds, out_dir, scheduler=None, budgets=None, spe
     bar = _progress(len(todo), progress)
     try:
         for network, solver, seed in todo:
-            key = (network, solver, seed, budgets[solver], speed_m_s)
+            key = (network, solver, seed, budgets[solver], speed_m_s, q, c)
             bar.set_postfix_str(f"{network} {solver} seed {seed}")
             if key not in store:
                 options = {}
                 if solver == "multistart":
                     client = client or _client(scheduler)
                     options = {"client": client, "n_starts": multistart_starts}
-                rec = run(network, solver, seed, budgets[solver], speed_m_s, **options)
+                rec = run(network, solver, seed, budgets[solver], speed_m_s, q, c, **options)
                 rec["budget"] = budgets[solver]
                 store.add(rec)
             bar.update(1)
@@ -41,8 +46,8 @@ def run_all(networks, solvers, seeds, out_dir, scheduler=None, budgets=None, spe
         bar.close()
         if client is not None:
             client.close()
-    return [r for r in store.all() if (r["network"], r["solver"]) in {(n, s) for n in networks for s in solvers}
-            and r["seed"] < seeds and r.get("speed_m_s") == speed_m_s]
+    wanted = {(n, s, k, budgets[s], speed_m_s, q, c) for n, s, k in todo}
+    return [r for r in store.all() if store.key(r) in wanted]
 
 
 def _client(scheduler):

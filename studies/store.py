@@ -8,7 +8,8 @@ from pathlib import Path
 class RunStore:
     """One JSON record per line, keyed by the fields in ``key_fields``."""
 
-    def __init__(self, path, key_fields=("network", "solver", "seed", "budget", "speed_m_s")):
+    def __init__(self, path, key_fields=("network", "solver", "seed", "budget", "speed_m_s", "noise_intensity",
+                                         "baseline_damping_Ns_per_m")):
         self.path = Path(path)
         self.key_fields = tuple(key_fields)
         self.records: dict[tuple, dict] = {}

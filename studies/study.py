@@ -122,10 +122,11 @@ def section_analyses(out, quick, progress, results) -> dict:
     # infeasible networks keep their least-violating design so that Figs. 7-8 can still show them
     designs = {r["network"]: r["values"] for r in rows if r.get("values") and r["network"].startswith("Z")
                and r["network"] != "Z0*"}
+    feasible = {r["network"]: r["values"] for r in rows if r.get("feasible") and r["network"] != "Z0*"}
     d = out / "analyses"
     parts = {
-        "speed_sweep": lambda: an.speed_sweep({"Z7": designs["Z7"]}, out_dir=d / "speed_sweep", progress=progress,
-                                             **budget["speed_sweep"]),
+        "speed_sweep": lambda: an.speed_sweep(feasible, networks=tuple(feasible), out_dir=d / "speed_sweep",
+                                             progress=progress, **budget["speed_sweep"]),
         "frequency_responses": lambda: an.frequency_responses(
             optimised=designs, out_dir=d / "frequency", labels=tuple(k for k in ("Z0", "Z0*", "Z1", "Z3", "Z7")
                                                                     if k in designs or k.startswith("Z0")),

@@ -60,15 +60,16 @@ def paper_values_in_model(network: str, speed_m_s=20.0, noise_intensity=None, ba
 
 
 def table2(out_dir, solvers=DEFAULT_SOLVERS, networks=tuple(PRESETS), seed=0, records=None, progress=True,
-           passivity=None) -> list[dict]:
+           passivity=None, noise_intensity=None, baseline_damping=None) -> list[dict]:
     """Solve each network with each solver (reusing ``out_dir/runs.jsonl``) and write the tables."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    setting = {"noise_intensity": noise_intensity, "baseline_damping": baseline_damping}
     if records is None:
-        records = _solve_missing(out, solvers, networks, seed, progress)
+        records = _solve_missing(out, solvers, networks, seed, progress, setting)
     best = best_per_network(records, networks)
-    rows = [_row(n, best.get(n), passivity) for n in networks]
-    star = retuned_row()
+    rows = [_row(n, best.get(n), passivity, setting) for n in networks]
+    star = retuned_row(setting)
     (out / "table2.json").write_text(json.dumps(
         [{k: r[k] for k in ("network", "values", "rms", "J", "solver", "feasible", "violation")}
          for r in [star, *rows]], indent=2))
@@ -77,37 +78,44 @@ def table2(out_dir, solvers=DEFAULT_SOLVERS, networks=tuple(PRESETS), seed=0, re
     return [star, *rows]
 
 
-def retuned_row() -> dict:
+def retuned_row(setting=None) -> dict:
     """Z0*: the conventional damper with c chosen by the same problem."""
+    from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
     from formulations.retuned import best_damper
+    from formulations.road import DEFAULT_NOISE_INTENSITY, Road
 
-    z = best_damper()
+    setting = setting or {}
+    road = Road(noise_intensity=setting.get("noise_intensity") or DEFAULT_NOISE_INTENSITY)
+    z = best_damper(road, baseline_damping=setting.get("baseline_damping") or DEFAULT_BASELINE_DAMPING_NS_PER_M)
     return {"network": "Z0*", "values": {"c": z["damping_Ns_per_m"]}, "rms": z["rms"], "J": z["J"],
             "solver": "log grid + bounded Brent (1-D)", "feasible": z["feasible"], "violation": 0.0,
             "baseline_rms": z["baseline_rms"]}
 
 
-def _solve_missing(out, solvers, networks, seed, progress) -> list[dict]:
+def _solve_missing(out, solvers, networks, seed, progress, setting) -> list[dict]:
     from tqdm import tqdm
 
     from solvers import get_solver
 
     store = RunStore(out / "runs.jsonl")
-    todo = [(n, s) for n in networks for s in solvers]
-    for n, s in tqdm(todo, desc="table2", unit="run", disable=not progress, leave=False):
-        key = (n, s, seed, None, 20.0)
+    wanted = []
+    for n, s in tqdm([(n, s) for n in networks for s in solvers], desc="table2", unit="run",
+                     disable=not progress, leave=False):
+        problem = table2_problem(n, **setting)
+        t = problem.table2
+        key = (n, s, seed, None, t.road.speed_m_s, t.road.noise_intensity, t.baseline_damping_Ns_per_m)
+        wanted.append(key)
         if key in store:
             continue
-        problem = table2_problem(n)
         options = {"n_starts": 8} if s == "multistart" else {}
         rec = record(problem, get_solver(s)(problem, seed=seed, **options))
         rec["budget"] = None
         store.add(rec)
-    return [r for r in store.all() if r["solver"] in solvers]
+    return [store.get(k) for k in wanted]
 
 
-def _row(network, rec, passivity) -> dict:
-    paper_eval = paper_values_in_model(network)
+def _row(network, rec, passivity, setting=None) -> dict:
+    paper_eval = paper_values_in_model(network, **(setting or {}))
     row = {"network": network, "netlist": PRESETS[network], "paper_values": paper.TABLE2_SI[network],
            "paper_rms": paper.TABLE3[network], "paper_values_in_model": paper_eval,
            "baseline_rms": None, "values": None, "rms": None, "J": None, "solver": None,

@@ -6,6 +6,7 @@ import time
 from pathlib import Path
 
 from studies.cli import UsageError, emit
+from studies.options import add_road_args
 
 
 def register(sub):
@@ -20,6 +21,7 @@ def register(sub):
     p.add_argument("--seeds", type=int, default=2, metavar="N", help="seeds per (network, solver), default 2")
     p.add_argument("--out", default="results/bench", metavar="DIR")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="Dask scheduler for multistart")
+    add_road_args(p)
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--json", action="store_true", help="print the summary object")
     p.set_defaults(func=run)
@@ -47,7 +49,9 @@ def run(args):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    records = bench.run_all(networks, solvers, args.seeds, out, args.scheduler, progress=not args.no_progress)
+    records = bench.run_all(networks, solvers, args.seeds, out, args.scheduler, speed_m_s=args.speed,
+                            progress=not args.no_progress, noise_intensity=args.noise_intensity,
+                            baseline_damping=args.baseline_damping)
     summ = bench.summary(records)
     figs = bench.profiles(records, out)
     (out / "summary.json").write_text(json.dumps({**summ, "figures": figs}, indent=2))

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from studies.cli import UsageError, emit
+from studies.options import add_road_args
 
 
 def register(sub):
@@ -14,6 +15,7 @@ def register(sub):
     p.add_argument("--solvers", default=",".join(DEFAULT_SOLVERS), help="comma-separated")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-passivity", action="store_true", help="skip the positive-real verdict column")
+    add_road_args(p, speed=False)
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--json", action="store_true", help="print the JSON list")
     p.set_defaults(func=run)
@@ -28,7 +30,8 @@ def run(args):
     if bad or not solvers:
         raise UsageError(f"unknown solver(s) {', '.join(bad) or '(none given)'}; known: {', '.join(SOLVERS)}")
     passivity = None if args.no_passivity else _passivity()
-    rows = table2(args.out, solvers, seed=args.seed, progress=not args.no_progress, passivity=passivity)
+    rows = table2(args.out, solvers, seed=args.seed, progress=not args.no_progress, passivity=passivity,
+                  noise_intensity=args.noise_intensity, baseline_damping=args.baseline_damping)
     payload = [{k: r[k] for k in ("network", "values", "rms", "J", "solver")} for r in rows]
     from pathlib import Path
 
