@@ -198,13 +198,20 @@ def markdown(rows, star=None) -> str:
             lines.append(f"| {r['network']} | yes | {pe['rms']['BA']:.4g} | {pe['rms']['SWS']:.4g} | "
                          f"{pe['rms']['DTL']:.4g} | {pe['J']:.4g} | {'yes' if pe['feasible'] else 'no'} |")
     if any(r["passivity"] for r in rows):
-        lines += ["", "## Positive-real verdict of each optimised network", "",
-                  "| network | positive real | KYP margin | reason |", "|---|---|---|---|"]
+        lines += ["", "## Positive-real verdict of each optimised network (infeasible rows: least-violating design)", "",
+                  "| network | positive real | strictly | min Re Y(jw) (S) | at w (rad/s) | KYP status | KYP margin | "
+                  "methods agree |", "|---|---|---|---|---|---|---|---|"]
         for r in rows:
             p = r["passivity"]
             if p:
+                alg, kyp = p["methods"]["algebraic"], p["methods"]["kyp"]
                 lines.append(f"| {r['network']} | {'yes' if p['positive_real'] else 'NO'} | "
-                             f"{p['methods']['kyp'].get('margin')} | {p['reason']} |")
+                             f"{'yes' if p.get('strictly') else 'no'} | {alg.get('min_even_poly', float('nan')):.4g} | "
+                             f"{alg.get('at_omega', float('nan')):.4g} | {kyp.get('status')} | "
+                             f"{kyp.get('margin', float('nan')):.2g} | {'yes' if p.get('agree') else 'NO: ' + p['reason']} |")
+        lines += ["", "min Re Y is exact (Sturm sequences on the even polynomial); the KYP margin is min Re Y over the "
+                  "peak |Y| of the part left after splitting off poles on the axis, so networks that touch Re Y = 0 "
+                  "show a margin of about 0."]
     return "\n".join(lines) + "\n"
 
 
