@@ -88,7 +88,9 @@ def _run(problem, starts, budget, seed, local, scheduler, client, n_workers, inf
         info["cluster_startup_s"] = time.perf_counter() - t0
         info["n_workers"] = len(client.scheduler_info()["workers"])
         t1 = time.perf_counter()
-        remote = client.scatter(problem, broadcast=True)
+        # hash=False: a unique key per call, so a release of an earlier identical problem (same
+        # content hash) cannot race with this scatter and cancel its tasks ("lost dependencies")
+        remote = client.scatter(problem, broadcast=True, hash=False)
         futures = [client.submit(_one_start, remote, x, budget, seed, local, pure=False)
                    for x in starts]
         results = client.gather(futures)
