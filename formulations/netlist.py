@@ -133,20 +133,31 @@ class Netlist:
         """
         values = self.check_values(values)
         s = np.atleast_1d(np.asarray(s, dtype=complex))
-        unknown = ["a", *self.internal_nodes]
-        index = {n: i for i, n in enumerate(unknown)}
-        ymat = np.zeros((s.size, len(unknown), len(unknown)), dtype=complex)
-        for e in self.elements:
-            y = _element_admittance(e.kind, values[e.name], s)
-            for p, n in ((e.node_p, e.node_n), (e.node_n, e.node_p)):
-                if p in index:
-                    ymat[:, index[p], index[p]] += y
-                    if n in index:
-                        ymat[:, index[p], index[n]] -= y
-        if len(unknown) == 1:
+        n = 1 + len(self.internal_nodes)
+        # frequency axis last, so that stamp() can index [i, j] as for any matrix
+        ymat = self.stamp(np.zeros((n, n, s.size), dtype=complex),
+                          lambda e: _element_admittance(e.kind, values[e.name], s))
+        ymat = np.moveaxis(ymat, -1, 0)
+        if n == 1:
             return ymat[:, 0, 0]
         yaa, yai, yii = ymat[:, 0, 0], ymat[:, 0:1, 1:], ymat[:, 1:, 1:]
         return yaa - (yai @ np.linalg.solve(yii, np.swapaxes(yai, 1, 2)))[:, 0, 0]
+
+    def stamp(self, matrix, admittance_of):
+        """Add every element's admittance to the nodal matrix over nodes ``["a", *internal_nodes]``.
+
+        ``b`` is the reference node. ``matrix`` is anything indexable as ``matrix[i, j]`` (numpy,
+        sympy, mpmath); ``admittance_of(element)`` gives the element's admittance in its type.
+        """
+        index = {node: i for i, node in enumerate(["a", *self.internal_nodes])}
+        for e in self.elements:
+            y = admittance_of(e)
+            for p, q in ((e.node_p, e.node_n), (e.node_n, e.node_p)):
+                if p in index:
+                    matrix[index[p], index[p]] += y
+                    if q in index:
+                        matrix[index[p], index[q]] -= y
+        return matrix
 
     def symbolic_admittance(self):
         """Y(s) as a sympy expression ``(numerator, denominator, s, symbols)``.
@@ -159,16 +170,8 @@ class Netlist:
         s = sp.Symbol("s")
         symbols = {name: sp.Symbol(name, positive=True) for name in self.names}
         unknown = ["a", *self.internal_nodes]
-        index = {n: i for i, n in enumerate(unknown)}
-        ymat = sp.zeros(len(unknown), len(unknown))
-        for e in self.elements:
-            x = symbols[e.name]
-            y = {"R": 1 / x, "L": 1 / (s * x), "C": s * x}[e.kind]
-            for p, n in ((e.node_p, e.node_n), (e.node_n, e.node_p)):
-                if p in index:
-                    ymat[index[p], index[p]] += y
-                    if n in index:
-                        ymat[index[p], index[n]] -= y
+        law = {"R": lambda x: 1 / x, "L": lambda x: 1 / (s * x), "C": lambda x: s * x}
+        ymat = self.stamp(sp.zeros(len(unknown), len(unknown)), lambda e: law[e.kind](symbols[e.name]))
         if len(unknown) == 1:
             expr = ymat[0, 0]
         else:

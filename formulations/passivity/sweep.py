@@ -107,19 +107,16 @@ class NetlistEvaluator:
     def _precise(self, omega: float):
         net = self.netlist
         unknown = ["a", *net.internal_nodes]
-        index = {n: i for i, n in enumerate(unknown)}
         s = mpmath.mpc(0, omega)
-        m = mpmath.zeros(len(unknown), len(unknown))
-        scale = mpmath.mpf(0)
-        for e in net.elements:
+        stamped = []
+
+        def admittance(e):
             v = mpmath.mpf(repr(float(self.values[e.name])))  # the decimal value, as the exact path reads it
-            y = {"R": 1 / v, "L": 1 / (s * v), "C": s * v}[e.kind]
-            scale = max(scale, abs(y))
-            for p, q in ((e.node_p, e.node_n), (e.node_n, e.node_p)):
-                if p in index:
-                    m[index[p], index[p]] += y
-                    if q in index:
-                        m[index[p], index[q]] -= y
+            stamped.append({"R": 1 / v, "L": 1 / (s * v), "C": s * v}[e.kind])
+            return stamped[-1]
+
+        m = net.stamp(mpmath.zeros(len(unknown), len(unknown)), admittance)
+        scale = max((abs(y) for y in stamped), default=mpmath.mpf(0))
         if len(unknown) == 1:
             return m[0, 0], scale
         k = len(unknown) - 1
