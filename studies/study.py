@@ -144,7 +144,14 @@ def section_analyses(out, quick, progress, results) -> dict:
         "motor_constant_study": lambda: an.motor_constant_study(out_dir=d / "motor_constant", progress=progress,
                                                                **budget["motor_constant_study"]),
     }
-    return {name: _relative(fn(), out) for name, fn in parts.items()}
+    results_ = {name: _relative(fn(), out) for name, fn in parts.items()}
+    shown_infeasible = sorted(set(designs) - set(feasible))
+    if shown_infeasible:
+        note = (f"{', '.join(shown_infeasible)} have no feasible design (see Table 2); they are shown at their "
+                "least-violating designs, which are all but undamped.")
+        for key in ("frequency_responses", "equivalent_damping_ratio"):
+            results_[key].setdefault("findings", []).insert(0, note)
+    return results_
 
 
 def _relative(obj, root: Path):
