@@ -93,7 +93,8 @@ def _bench(b) -> str:
         return ""
     from .bench import markdown
 
-    lines = ["# Solver benchmark", "", markdown(b["summary"]), ""]
+    body = markdown(b["summary"]).split("\n", 1)[1]  # its own title repeats this section's heading
+    lines = ["# Solver benchmark on the Table 2 problem", body, ""]
     for name, path in b.get("figures", {}).items():
         lines.append(f"![{name}]({path})")
     return "\n".join(lines)
@@ -270,8 +271,18 @@ def _conclusions(results) -> str:
             f"{k} succeeds on {v['success_rate']:.0%} of solvable runs" for k, v in sv.items()) +
             ". The paper's pattern search with an extreme barrier stalls on the active BA constraint.")
     lines.append("* **Misprints** (listed above) do not change the physics once the derived admittances are used.")
-    lines.append("* **Figures 8-12** are reproduced in shape only around our own optimum; around the paper's Table 6 "
-                 "box the responses are those of an all but undamped loop (see the analyses section).")
+    lines += [
+        "* **Tables 4 and 5** reproduce in trend: the 20 m/s Z7 design keeps its DTL and SWS gains at 10 and 30 m/s "
+        "and loses a little BA at 30 m/s, within about 1.5 points of the paper; the retuned damper Z0* drifts the same "
+        "way, so the drift comes from BA being the active constraint.",
+        "* **Fig. 7** reproduces qualitatively (DTL gain below Z0 at low and high frequency, above it at 2-5 Hz), "
+        "and so does Z0*.",
+        "* **Fig. 8** does not reproduce from the paper's Table 2 values under any reading of its units; our own Z7 "
+        "optimum has a flat equivalent damping ratio near 0.23, close to the paper's \"about 0.2\".",
+        "* **Figs. 9-12**: around our optimum the capacitor and inductor pairs barely matter and R dominates; of the "
+        "paper's stated trends only the SWS one agrees. Around the paper's Table 6 box the loop is all but undamped.",
+        "* **Figs. 5 and 6**: the simulated RMS agrees with the H2 value within its statistical error at every speed.",
+    ]
     return "\n".join(lines)
 
 
