@@ -1,0 +1,62 @@
+"""The paper's Section 3.3 and 4 analyses, each a short composition returning plain JSON-able dicts.
+
+Every function takes its inputs and an ``out_dir``, writes its PNG(s) and CSV there and
+returns ``{..numbers.., "files": {...paths...}, "provenance": {...}}``; non-finite numbers
+become None (strict JSON). Physics lives in :mod:`formulations` (``retuned`` for Z0*,
+``responses`` for frequency responses, equivalent damping ratio, batched RMS and
+common-road simulation); this module only composes and plots (matplotlib's
+object-oriented ``Figure``, Agg canvas, no global pyplot state).
+
+=========================  ==============================================================
+function                   paper counterpart
+=========================  ==============================================================
+:func:`speed_sweep`        Tables 3-5 (Z0, Z0*, networks fixed at 20 m/s and re-optimised)
+:func:`frequency_responses`  Fig. 7
+:func:`equivalent_damping_ratio`  Eq. (18)-(23), Fig. 8
+:func:`sensitivity_maps`   Table 6, Figs. 9-12
+:func:`time_domain`        Figs. 5-6, Tables 4-5 (simulated RMS beside the H2 RMS)
+:func:`motor_constant_study`  (not in the paper) how far k_t k_e limits the networks
+=========================  ==============================================================
+
+Budgets
+-------
+:data:`BUDGETS` holds the keyword arguments of each function for ``quick`` and ``full``.
+Measured on the 2-core machine, one process, with the speed sweep over Z1, Z3, Z7 (and the
+sensitivity maps run twice, at our optimum and at the paper's Table 2 values):
+
+=========================  =========  =========
+analysis                   quick (s)  full (s)
+=========================  =========  =========
+speed_sweep                  2.6        27
+frequency_responses          0.8         1.4
+equivalent_damping_ratio     0.6         1.0
+sensitivity_maps (each)      2.5         3.0
+time_domain                  1.4         8.1
+motor_constant_study         7.6       283   (full: all nine networks, 15 constants)
+total                       18         327
+=========================  =========  =========
+
+Optimisations go through an injectable ``solver(problem, x0=None, seed=0) -> Result``;
+the default, :func:`default_solver`, is IPOPT multistart (``solvers.SOLVERS["multistart"]``,
+in-process ``scheduler="sync"``, the warm start as the first start).
+
+Modules
+-------
+:mod:`.common` (budgets, shared constants, helpers), :mod:`.speed`, :mod:`.frequency`,
+:mod:`.damping`, :mod:`.sensitivity`, :mod:`.timedomain` and :mod:`.motor`, one analysis each;
+everything is re-exported here.
+"""
+from __future__ import annotations
+
+from .common import (BUDGETS, PAPER_BY_SPEED, UNITS, _feasible, _figure, _model_provenance, _out, _progress,
+                     _ratios, _rms, _road, _solver_name, _write_csv, _x_of, build_models, default_solver, optimise)
+from .damping import FIG8_CLAIMS, equivalent_damping_ratio
+from .frequency import frequency_responses
+from .motor import _rescale, crossing, default_constants, motor_constant_study
+from .sensitivity import DEFAULT_PAIRS, PAIR_FIGURE, _trend, sensitivity_maps
+from .speed import speed_sweep
+from .timedomain import AGREEMENT_SE, time_domain
+
+__all__ = ["BUDGETS", "speed_sweep", "frequency_responses", "equivalent_damping_ratio", "sensitivity_maps",
+           "time_domain", "motor_constant_study", "build_models", "default_solver", "optimise",
+           "default_constants", "crossing"]
