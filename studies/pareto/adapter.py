@@ -1,0 +1,51 @@
+"""Solver-facing adapter: scalarised problems behind the solvers' interface, one IPOPT solve, budgets, provenance."""
+from __future__ import annotations
+
+import numpy as np
+
+from formulations.pareto import ParetoProblem
+from solvers import SOLVERS, Result
+
+from ..problems import SuspensionProblem
+from .settings import IPOPT_OPTIONS
+
+
+class ScalarisedProblem(SuspensionProblem):
+    """A :class:`formulations.pareto.Scalarised` problem behind the solvers' interface."""
+
+    def __init__(self, label: str, scalarised):
+        super().__init__(label, scalarised.problem.table2, scalarised, f"pareto:{label}:{scalarised.tag}")
+        self.scalarised = scalarised
+
+
+def provenance(pp: ParetoProblem) -> dict:
+    """network, netlist, speed, noise intensity, baseline damping (and motor constant)."""
+    return SuspensionProblem(pp.label, pp.table2).provenance()
+
+
+class Budget:
+    """Evaluations spent: f/g calls, gradient calls and Hessian calls of every IPOPT solve."""
+
+    def __init__(self):
+        self.solves = self.n_evals = self.n_grad_evals = self.n_hess = 0
+
+    def add(self, r: Result) -> Result:
+        self.solves += 1
+        self.n_evals += int(r.n_evals)
+        self.n_grad_evals += int(r.n_grad_evals)
+        self.n_hess += int(r.info.get("n_call_nlp_hess_l", 0))
+        return r
+
+    def as_dict(self) -> dict:
+        return {"solves": self.solves, "n_evals": self.n_evals, "n_grad_evals": self.n_grad_evals,
+                "n_hess_evals": self.n_hess, "total": self.n_evals + self.n_grad_evals + self.n_hess}
+
+
+def _ipopt(problem, x0, budget, seed=0) -> Result:
+    """One IPOPT solve; a solver exception becomes a failed Result (one bad start must not stop a front)."""
+    try:
+        return SOLVERS["ipopt"](problem, x0=x0, budget=budget, seed=seed, **IPOPT_OPTIONS)
+    except Exception as exc:  # noqa: BLE001
+        return Result(x=np.asarray(x0, float), f=np.inf, g=np.full(problem.n_constraints, np.inf),
+                      feasible=False, n_evals=0, status=f"error: {type(exc).__name__}: {exc}", solver="ipopt",
+                      seed=seed)

@@ -1,0 +1,80 @@
+"""Dask protection of the front points: multi-start IPOPT solves from scrambled Sobol starts."""
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+
+import numpy as np
+
+from solvers import Result
+
+from .adapter import _ipopt
+
+
+def protect_task(problem, starts, budget, seed) -> list[Result]:
+    """IPOPT from each start (runs on a Dask worker; module level so that it pickles)."""
+    return [_ipopt(problem, x, budget, seed) for x in starts]
+
+
+def _sobol(problem, n, seed) -> np.ndarray:
+    from solvers.multistart import sobol_starts
+
+    return sobol_starts(problem, n, seed) if n > 0 else np.zeros((0, problem.dim))
+
+
+@contextlib.contextmanager
+def dask_client(scheduler=None, n_workers=None):
+    """A Dask client for the protection solves: ``None`` (new LocalCluster, closed afterwards),
+    ``"tcp://..."`` (connect), ``"sync"`` (no Dask: yields None) or an existing Client."""
+    if scheduler == "sync":
+        yield None
+        return
+    from distributed import Client, LocalCluster
+
+    if isinstance(scheduler, Client):
+        yield scheduler
+        return
+    if scheduler is None:
+        n = n_workers or max(1, min(os.cpu_count() or 1, 2))
+        cluster = LocalCluster(n_workers=n, processes=True, threads_per_worker=1, dashboard_address=None,
+                               silence_logs=logging.ERROR)
+        client = Client(cluster)
+        try:
+            yield client
+        finally:
+            client.close()
+            cluster.close()
+        return
+    if isinstance(scheduler, str) and scheduler.startswith("tcp://"):
+        client = Client(scheduler)
+        try:
+            yield client
+        finally:
+            client.close()
+        return
+    raise ValueError(f"scheduler must be None, 'sync' or 'tcp://HOST:PORT', got {scheduler!r}")
+
+
+class _Protector:
+    """Submits protection solves to Dask (or runs them in-process on ``collect``)."""
+
+    def __init__(self, client, budget):
+        self.client, self.budget, self.jobs = client, budget, []
+
+    def submit(self, key, problem, starts, seed):
+        if self.client is None or not len(starts):
+            self.jobs.append((key, None, (problem, starts, seed)))
+        else:
+            fut = self.client.submit(protect_task, problem, starts, self.budget, seed, pure=False)
+            self.jobs.append((key, fut, None))
+
+    def collect(self, on_done=None) -> dict:
+        """{key: [Result]} once all are done; ``on_done(n_results)`` after each job."""
+        out = {}
+        for key, fut, local in self.jobs:
+            out[key] = fut.result() if fut is not None else protect_task(local[0], local[1], self.budget, local[2])
+            if on_done:
+                on_done(len(out[key]))
+        self.jobs = []
+        return out
