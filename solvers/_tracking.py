@@ -20,6 +20,19 @@ from .result import Result
 BIG = 1e30
 
 
+def merged_options(solver: str, defaults: dict, options: dict) -> dict:
+    """``defaults`` updated by ``options``; an option the solver does not know is a TypeError."""
+    unknown = set(options) - set(defaults)
+    if unknown:
+        raise TypeError(f"unknown {solver} options: {sorted(unknown)}")
+    return {**defaults, **options}
+
+
+def eval_budget(problem, budget) -> int:
+    """The evaluation budget, 1000 evaluations per dimension unless given."""
+    return int(budget) if budget is not None else 1000 * problem.dim
+
+
 def rank(ev: Evaluation) -> tuple:
     """Sort key: feasible by f, then defined-infeasible by violation, then undefined."""
     if ev.feasible:

@@ -33,6 +33,7 @@ import time
 
 import numpy as np
 
+from ._tracking import merged_options
 from .result import Result
 
 DEFAULTS = dict(n_starts=16, rel_tol=1e-4, scheduler=None, n_workers=None, local_options=None)
@@ -130,10 +131,7 @@ def solve(problem, x0=None, budget=None, seed=0, client=None, **options) -> Resu
         ``info["n_reached"]`` starts got within ``rel_tol`` of it.
     """
     t0 = time.perf_counter()
-    unknown = set(options) - set(DEFAULTS)
-    if unknown:
-        raise TypeError(f"unknown multistart options: {sorted(unknown)}")
-    opts = {**DEFAULTS, **options}
+    opts = merged_options("multistart", DEFAULTS, options)
     n = int(opts["n_starts"])
     starts = sobol_starts(problem, n, seed)
     if x0 is not None:

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._tracking import Tracker, start_point
+from ._tracking import Tracker, eval_budget, start_point
 
 DEFAULTS = {"constraints": "PB", "x0_tries": 16, "params": (), "DIRECTION_TYPE": "ORTHO 2N"}
 
@@ -68,7 +68,7 @@ def solve(problem, x0=None, budget=None, seed=0, **options):
         raise TypeError(f"unknown nomad options: {sorted(unknown)}")
     if opts["constraints"] not in ("PB", "EB"):
         raise ValueError("constraints must be 'PB' or 'EB'")
-    budget = int(budget) if budget is not None else 1000 * problem.dim
+    budget = eval_budget(problem, budget)
     m = problem.n_constraints
     # memo: NOMAD re-asks for x0, which the start check already evaluated
     tracker = Tracker(problem, budget, memo=64)

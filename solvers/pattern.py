@@ -62,7 +62,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._tracking import Tracker, start_point
+from ._tracking import Tracker, eval_budget, merged_options, start_point
 
 DEFAULTS = dict(delta0=0.1, alpha=1.0, beta=0.5, tol=1e-6, restarts=0, batch=False, phase1=True,
                 trace=False)
@@ -190,11 +190,8 @@ def solve(problem, x0=None, budget=None, seed=0, **options):
     -------
     Result
     """
-    unknown = set(options) - set(DEFAULTS)
-    if unknown:
-        raise TypeError(f"unknown pattern options: {sorted(unknown)}")
-    opts = {**DEFAULTS, **options}
-    budget = int(budget) if budget is not None else 1000 * problem.dim
+    opts = merged_options("pattern", DEFAULTS, options)
+    budget = eval_budget(problem, budget)
     lo, hi = np.asarray(problem.lower, float), np.asarray(problem.upper, float)
     width = hi - lo
     tracker = Tracker(problem, budget)

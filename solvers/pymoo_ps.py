@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._tracking import BIG, Tracker, start_point
+from ._tracking import BIG, Tracker, eval_budget, merged_options, start_point
 
 DEFAULTS = dict(init_delta=0.25, init_rho=0.5, step_size=1.0, tolerances=False)
 
@@ -64,11 +64,8 @@ def solve(problem, x0=None, budget=None, seed=0, **options):
     from pymoo.algorithms.soo.nonconvex.pattern import PatternSearch
     from pymoo.optimize import minimize
 
-    unknown = set(options) - set(DEFAULTS)
-    if unknown:
-        raise TypeError(f"unknown pymoo-ps options: {sorted(unknown)}")
-    opts = {**DEFAULTS, **options}
-    budget = int(budget) if budget is not None else 1000 * problem.dim
+    opts = merged_options("pymoo-ps", DEFAULTS, options)
+    budget = eval_budget(problem, budget)
     tracker = Tracker(problem, budget)
     algo = PatternSearch(init_delta=opts["init_delta"], init_rho=opts["init_rho"],
                          step_size=opts["step_size"], x0=start_point(problem, x0))
