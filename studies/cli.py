@@ -27,8 +27,15 @@ def _user_errors():
     return (UsageError, NetlistError, CircuitError, ValueError, FileNotFoundError, KeyError)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (``--help`` still shows the usage)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="hmdv", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="hmdv", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         try:

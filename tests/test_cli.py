@@ -56,8 +56,7 @@ def test_bad_input_is_one_line_and_exit_2(capsys, argv):
         code = exc.code
     assert code == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err and "Traceback" not in "\n".join(err)
-    assert err[-1].startswith("hmdv") or err[-1].startswith("usage")
+    assert len(err) == 1 and err[0].startswith("hmdv") and "error" in err[0]
 
 
 def test_optimize_json_has_exactly_the_documented_keys(capsys):
