@@ -42,6 +42,12 @@ def spectral_abscissa(A: np.ndarray) -> float:
     return float(np.max(linalg.eigvals(A).real))
 
 
+def in_trusted_band(A: np.ndarray) -> bool:
+    """True if every eigenvalue of ``A`` has Re < -TRUSTED_EPS ||A||_1 (one solve is accurate there)."""
+    A = np.asarray(A, dtype=float)
+    return bool(np.all(np.isfinite(A)) and spectral_abscissa(A) < -TRUSTED_EPS * np.linalg.norm(A, 1))
+
+
 def _lyap(A, Q):
     with warnings.catch_warnings():
         # scipy warns and perturbs when lambda_i + lambda_j ~ 0; the settling test below judges that
@@ -120,4 +126,4 @@ def evaluate(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehi
     return rms_from_state_space(A, B, C, road.noise_intensity)
 
 
-__all__ = ["RMS", "NotStable", "evaluate", "gramian", "is_stable", "output_variances", "OUTPUTS"]
+__all__ = ["RMS", "NotStable", "evaluate", "gramian", "is_stable", "output_variances", "in_trusted_band", "OUTPUTS"]

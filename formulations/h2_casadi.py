@@ -60,7 +60,7 @@ import casadi as ca
 import numpy as np
 
 from . import h2
-from .h2 import RMS, NotStable, spectral_abscissa
+from .h2 import RMS, NotStable, in_trusted_band
 from .quartercar import OUTPUTS, QuarterCar
 from .road import Road
 from .vehicle import Vehicle
@@ -72,8 +72,6 @@ LINSOL_PLUGIN = "qr"
 LINSOL_OPTIONS = {"cache": 1, "eps": 0.0}
 #: Steps of fixed-precision iterative refinement of the vech solution inside the graph.
 REFINE_STEPS = 1
-#: The numpy path's bound for trusting one Lyapunov solve (see :func:`in_trusted_band`).
-TRUSTED_EPS = getattr(h2, "TRUSTED_EPS", 1e4 * np.finfo(float).eps)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -373,12 +371,6 @@ def parameter_vector(model: QuarterCar, params: dict) -> np.ndarray:
     if missing:
         raise KeyError(f"missing value for {', '.join(missing)}")
     return np.array([float(params[n]) for n in model.parameter_names])
-
-
-def in_trusted_band(A: np.ndarray) -> bool:
-    """True if every eigenvalue of ``A`` has Re < -TRUSTED_EPS ||A||_1 (CasADi RMS accurate to ~1e-7)."""
-    A = np.asarray(A, dtype=float)
-    return bool(np.all(np.isfinite(A)) and spectral_abscissa(A) < -TRUSTED_EPS * np.linalg.norm(A, 1))
 
 
 def evaluate_casadi(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehicle = Vehicle()) -> RMS:

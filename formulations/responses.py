@@ -217,7 +217,8 @@ def batch_rms(model: QuarterCar, P, road: Road = Road(), vehicle: Vehicle = Vehi
         ``n_trusted``, ``n_fallback``, ``n_unstable`` and wall times ``casadi_s``, ``eig_s``,
         ``fallback_s``, ``total_s``.
     """
-    from .h2_casadi import TRUSTED_EPS, rms_function
+    from .h2 import TRUSTED_EPS
+    from .h2_casadi import rms_function
 
     P = np.asarray(P, dtype=float)
     if P.ndim == 1:

@@ -115,6 +115,8 @@ def section_pareto(out, quick, progress, results) -> dict:
 
 
 def section_analyses(out, quick, progress, results) -> dict:
+    from formulations import paper
+
     from . import analyses as an
 
     budget = an.BUDGETS["quick" if quick else "full"]
@@ -137,7 +139,7 @@ def section_analyses(out, quick, progress, results) -> dict:
         "sensitivity_maps": lambda: an.sensitivity_maps(designs["Z7"], out_dir=d / "sensitivity", progress=progress,
                                                        **budget["sensitivity_maps"]),
         "sensitivity_maps_paper_box": lambda: an.sensitivity_maps(
-            __import__("formulations.paper", fromlist=["TABLE2_SI"]).TABLE2_SI["Z7"], out_dir=d / "sensitivity_paper",
+            paper.TABLE2_SI["Z7"], out_dir=d / "sensitivity_paper",
             progress=progress, **budget["sensitivity_maps"]),
         "time_domain": lambda: an.time_domain(optimised=designs, out_dir=d / "time_domain", progress=progress,
                                              **budget["time_domain"]),
