@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from solvers import get_solver
+from solvers.problem import Evaluation
 from solvers.result import jsonable
 
 from .problems import table2_problem
@@ -26,17 +27,9 @@ def record(problem, result) -> dict:
         "values": values, "rms": rms, "baseline_rms": problem.table2.baseline(),
         "J": result.f if rms is not None else None,
         "g": result.g, "feasible": bool(result.feasible and rms is not None),
-        "violation": _violation(result.g),
+        # jsonable turns the infinite violation of an undefined point into null
+        "violation": None if result.g is None else Evaluation(result.f, result.g).violation,
         "n_evals": result.n_evals, "n_grad_evals": result.n_grad_evals,
         "wall_s": result.wall_s, "status": result.status,
         "history": result.history, "options": result.options,
     })
-
-
-def _violation(g) -> float | None:
-    if g is None:
-        return None
-    try:
-        return float(sum(max(float(v), 0.0) for v in g))
-    except (TypeError, ValueError):
-        return None
