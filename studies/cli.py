@@ -21,8 +21,8 @@ COMMANDS = (
 from studies.options import UsageError  # defined there so `python -m studies.cli` sees one class
 
 def _user_errors():
-    from formulations.circuit import CircuitError
-    from formulations.netlist import NetlistError
+    from formulations.model.circuit import CircuitError
+    from formulations.model.netlist import NetlistError
 
     return (UsageError, NetlistError, CircuitError, ValueError, FileNotFoundError, KeyError)
 

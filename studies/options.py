@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 
-from formulations.road import DEFAULT_NOISE_INTENSITY, Road
+from formulations.model.road import DEFAULT_NOISE_INTENSITY, Road
 
 
 class UsageError(Exception):

@@ -1,11 +1,11 @@
-"""The Table 2 problem of :mod:`formulations.table2`, behind the solvers' problem interface."""
+"""The Table 2 problem of :mod:`formulations.problems.table2`, behind the solvers' problem interface."""
 from __future__ import annotations
 
 import numpy as np
 
-from formulations.quartercar import QuarterCar
-from formulations.road import Road
-from formulations.table2 import CONSTRAINTS, Table2
+from formulations.model.quartercar import QuarterCar
+from formulations.model.road import Road
+from formulations.problems.table2 import CONSTRAINTS, Table2
 from solvers.problem import BaseProblem, Evaluation
 
 
@@ -45,7 +45,7 @@ class SuspensionProblem(BaseProblem):
 def table2_problem(network: str, speed_m_s: float = 20.0, noise_intensity: float | None = None,
                    baseline_damping: float | None = None, vehicle=None, upper_si=None) -> SuspensionProblem:
     """The Table 2 problem for a preset name or a netlist text."""
-    from formulations.networks import resolve
+    from formulations.paper.presets import resolve
 
     kwargs = {"road": Road(speed_m_s=speed_m_s, **({"noise_intensity": noise_intensity} if noise_intensity else {}))}
     if baseline_damping:

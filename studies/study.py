@@ -39,14 +39,14 @@ def run_study(out_dir="results", quick=True, progress=True, fresh=False) -> Path
 
 
 def section_calibration(out, quick, progress, results) -> dict:
-    from formulations.calibration import calibrate
+    from formulations.paper.calibration import calibrate
 
     cal = calibrate()
     return {**cal.as_dict(), "cost": cal.cost}
 
 
 def section_networks(out, quick, progress, results) -> dict:
-    from formulations.networks import PRESETS, degrees, derived_coefficients, expression_text, printed_disagreements
+    from formulations.paper.presets import PRESETS, degrees, derived_coefficients, expression_text, printed_disagreements
 
     rows = []
     for name, text in PRESETS.items():
@@ -58,7 +58,7 @@ def section_networks(out, quick, progress, results) -> dict:
 
 
 def section_bench(out, quick, progress, results) -> dict:
-    from formulations.networks import PRESETS
+    from formulations.paper.presets import PRESETS
 
     from . import bench
 
@@ -84,7 +84,7 @@ def section_table2(out, quick, progress, results) -> dict:
     rows = t2.table2(out / "table2", records=records, passivity=verdict_for_values, progress=progress)
     extra = {}
     try:
-        from formulations.retuned import best_damper
+        from formulations.problems.retuned import best_damper
 
         extra["z0_star"] = best_damper()
     except ImportError:
@@ -115,7 +115,7 @@ def section_pareto(out, quick, progress, results) -> dict:
 
 
 def section_analyses(out, quick, progress, results) -> dict:
-    from formulations import paper
+    from formulations.paper import data as paper
 
     from . import analyses as an
 

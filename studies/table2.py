@@ -6,10 +6,10 @@ import json
 import math
 from pathlib import Path
 
-from formulations import paper
-from formulations.networks import PRESETS
-from formulations.quartercar import OUTPUTS
-from formulations.table2 import LOWER_SI, UPPER_SI
+from formulations.paper import data as paper
+from formulations.paper.presets import PRESETS
+from formulations.model.quartercar import OUTPUTS
+from formulations.problems.table2 import LOWER_SI, UPPER_SI
 
 from .problems import table2_problem
 from .runs import record
@@ -80,9 +80,9 @@ def table2(out_dir, solvers=DEFAULT_SOLVERS, networks=tuple(PRESETS), seed=0, re
 
 def retuned_row(setting=None) -> dict:
     """Z0*: the conventional damper with c chosen by the same problem."""
-    from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
-    from formulations.retuned import best_damper
-    from formulations.road import DEFAULT_NOISE_INTENSITY, Road
+    from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+    from formulations.problems.retuned import best_damper
+    from formulations.model.road import DEFAULT_NOISE_INTENSITY, Road
 
     setting = setting or {}
     road = Road(noise_intensity=setting.get("noise_intensity") or DEFAULT_NOISE_INTENSITY)

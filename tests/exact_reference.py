@@ -63,7 +63,7 @@ def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rat
     With ``with_damping`` the result also has ``min_damping_ratio``, the smallest
     -Re(p)/|p| over the exact closed-loop poles p.
     """
-    from formulations.vehicle import Vehicle
+    from formulations.model.vehicle import Vehicle
 
     v = vehicle or Vehicle()
     R = rational

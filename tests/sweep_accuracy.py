@@ -13,10 +13,10 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parent))
 from exact_reference import exact_rms  # noqa: E402
 
-from formulations.h2 import NotStable, evaluate  # noqa: E402
-from formulations.networks import PRESETS, resolve  # noqa: E402
-from formulations.quartercar import QuarterCar  # noqa: E402
-from formulations.road import Road  # noqa: E402
+from formulations.h2.lyapunov import NotStable, evaluate  # noqa: E402
+from formulations.paper.presets import PRESETS, resolve  # noqa: E402
+from formulations.model.quartercar import QuarterCar  # noqa: E402
+from formulations.model.road import Road  # noqa: E402
 
 UPPER = {"L": 0.8, "C": 0.8, "R": 1000.0}
 

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from exact_reference import exact_rms
-from formulations.h2 import NotStable, evaluate
-from formulations.networks import PRESETS, resolve
-from formulations.paper import TABLE2_SI
-from formulations.quartercar import QuarterCar
-from formulations.road import Road
+from formulations.h2.lyapunov import NotStable, evaluate
+from formulations.paper.presets import PRESETS, resolve
+from formulations.paper.data import TABLE2_SI
+from formulations.model.quartercar import QuarterCar
+from formulations.model.road import Road
 
 UPPER = {"L": 0.8, "C": 0.8, "R": 1000.0}
 LOWER = 1e-9

@@ -8,15 +8,15 @@ import numpy as np
 import pytest
 from scipy import optimize
 
-from formulations import paper
-from formulations import responses as resp
-from formulations.h2 import evaluate
-from formulations.networks import resolve
-from formulations.quartercar import QuarterCar
-from formulations.retuned import best_damper, damper_point
-from formulations.road import Road
-from formulations.simulate import discretise, simulate_many
-from formulations.vehicle import Vehicle
+from formulations.paper import data as paper
+from formulations.analysis import responses as resp
+from formulations.h2.lyapunov import evaluate
+from formulations.paper.presets import resolve
+from formulations.model.quartercar import QuarterCar
+from formulations.problems.retuned import best_damper, damper_point
+from formulations.model.road import Road
+from formulations.analysis.simulate import discretise, simulate_many
+from formulations.model.vehicle import Vehicle
 from studies import analyses as an
 
 #: our Table 2 optimum of Z7 at 20 m/s (IPOPT multistart), SI

@@ -4,7 +4,7 @@ import json
 import pytest
 
 import studies.bench as bench
-from formulations.paper import TABLE2_SI
+from formulations.paper.data import TABLE2_SI
 from studies.cli import main
 
 

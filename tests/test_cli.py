@@ -3,10 +3,10 @@ import json
 
 import pytest
 
-from formulations.h2 import evaluate
-from formulations.networks import resolve
-from formulations.quartercar import QuarterCar
-from formulations.road import Road
+from formulations.h2.lyapunov import evaluate
+from formulations.paper.presets import resolve
+from formulations.model.quartercar import QuarterCar
+from formulations.model.road import Road
 from studies.cli import main
 
 
@@ -71,8 +71,8 @@ def test_optimize_json_has_exactly_the_documented_keys(capsys):
 
 
 def test_calibrate_json_shape_and_defaults_are_the_fit(capsys):
-    from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
-    from formulations.road import DEFAULT_NOISE_INTENSITY
+    from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+    from formulations.model.road import DEFAULT_NOISE_INTENSITY
 
     out = run_json(capsys, "calibrate")
     assert set(out) == {"damping_Ns_per_m", "noise_intensity", "rows"}

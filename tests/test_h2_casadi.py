@@ -1,9 +1,9 @@
 """The CasADi H2 graph against the numpy path, the exact reference and finite differences.
 
-The graph is accurate where :func:`formulations.h2_casadi.in_trusted_band` holds (the band
+The graph is accurate where :func:`formulations.h2.graph.in_trusted_band` holds (the band
 in which the numpy path trusts one Lyapunov solve); there it must agree with the numpy
 path to 1e-6, or, where the numpy path is itself that far off, with the exact rational
-reference. Outside the band :func:`formulations.h2_casadi.evaluate_casadi` hands over to the
+reference. Outside the band :func:`formulations.h2.graph.evaluate_casadi` hands over to the
 numpy path, so it agrees with it wherever the numpy path gives an RMS.
 """
 import itertools
@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 
 from exact_reference import exact_rms
-from formulations import h2_casadi as hc
-from formulations.h2 import NotStable, evaluate
-from formulations.quartercar import QuarterCar, make_quarter_car
-from formulations.road import Road
-from formulations.vehicle import Vehicle
+from formulations.h2 import graph as hc
+from formulations.h2.lyapunov import NotStable, evaluate
+from formulations.model.quartercar import QuarterCar, make_quarter_car
+from formulations.model.road import Road
+from formulations.model.vehicle import Vehicle
 
 Z7 = "a-c:C1 a-d:R c-b:L1 d-b:C2 c-d:L2"
 NETLISTS = [Z7, "a-c:C1 c-b:L1 a-d:L2 d-b:C2 c-d:R"]

@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from formulations import networks, paper
-from formulations.netlist import Netlist, NetlistError
-from formulations.networks import PRESETS, S, SYMBOLS, derived_coefficients, printed_disagreements
+from formulations.paper import presets as networks
+from formulations.paper import data as paper
+from formulations.model.netlist import Netlist, NetlistError
+from formulations.paper.presets import PRESETS, S, SYMBOLS, derived_coefficients, printed_disagreements
 
 NAMES = list(PRESETS)
 

@@ -10,12 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from formulations.h2 import evaluate
-from formulations.networks import resolve
-from formulations.pareto import nondominated, pareto_problem
-from formulations.quartercar import QuarterCar
-from formulations.road import Road
-from formulations.table2 import LOWER_SI, UPPER_SI
+from formulations.h2.lyapunov import evaluate
+from formulations.paper.presets import resolve
+from formulations.problems.pareto import nondominated, pareto_problem
+from formulations.model.quartercar import QuarterCar
+from formulations.model.road import Road
+from formulations.problems.table2 import LOWER_SI, UPPER_SI
 from studies import pareto as P
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -33,13 +33,13 @@ def assert_nondominated(points):
 
 
 def baseline_rms(speed=20.0):
-    from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
+    from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
 
     return evaluate(QuarterCar(None), {"c": DEFAULT_BASELINE_DAMPING_NS_PER_M}, Road(speed_m_s=speed)).as_dict()
 
 
 def assert_feasible_in_model(points, netlist, speed=20.0):
-    """Re-evaluate every point straight through formulations.h2 (not through the pareto code)."""
+    """Re-evaluate every point straight through formulations.h2.lyapunov (not through the pareto code)."""
     base = baseline_rms(speed)
     model = QuarterCar(None if netlist is None else resolve(netlist))
     for p in points:
@@ -242,7 +242,7 @@ def test_cli_bad_input_one_line_exit_2(argv, message, capsys, tmp_path):
 
 
 def test_formulations_do_not_import_solvers_or_studies():
-    code = ("import sys, formulations.pareto; "
+    code = ("import sys, formulations.problems.pareto; "
             "bad = [m for m in sys.modules if m.split('.')[0] in ('solvers', 'studies')]; "
             "assert not bad, bad")
     subprocess.run([sys.executable, "-c", code], cwd=ROOT, check=True)

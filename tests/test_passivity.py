@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from formulations.netlist import Netlist
+from formulations.model.netlist import Netlist
 from formulations.passivity import check_coefficients, check_netlist, verdict_for_values
 from formulations.passivity.polynomials import S, even_part_in_x, exact, is_hurwitz, roots_in_open_interval
 from formulations.passivity.rational import Admittance
@@ -359,7 +359,7 @@ def test_time_option_reports_the_median(capsys):
 # -- the paper -------------------------------------------------------------------------------------
 
 def test_paper_report():
-    pytest.importorskip("formulations.paper")
+    pytest.importorskip("formulations.paper.data")
     from formulations.passivity import paper_report
 
     rows = {r["network"]: r for r in paper_report()["rows"]}

@@ -1,11 +1,11 @@
 """The H2 RMS against a seeded Monte-Carlo simulation of the same model."""
 import numpy as np
 
-from formulations.h2 import evaluate
-from formulations.netlist import Netlist
-from formulations.quartercar import QuarterCar
-from formulations.road import Road
-from formulations.simulate import simulate
+from formulations.h2.lyapunov import evaluate
+from formulations.model.netlist import Netlist
+from formulations.model.quartercar import QuarterCar
+from formulations.model.road import Road
+from formulations.analysis.simulate import simulate
 
 
 def _agree(model, params, road, seed):

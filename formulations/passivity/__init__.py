@@ -22,7 +22,7 @@ from .verdict import check_admittance, check_coefficients, check_netlist, verdic
 
 
 def paper_report() -> dict:
-    """See :func:`.paper_check.paper_report` (imported lazily: it needs formulations.networks)."""
+    """See :func:`.paper_check.paper_report` (imported lazily: it needs formulations.paper.presets)."""
     from .paper_check import paper_report as report
 
     return report()

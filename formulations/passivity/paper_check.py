@@ -1,10 +1,10 @@
 """Positive-real check of the paper's networks and printed admittances at Table 2.
 
 For each Z1..Z9 the verdict is computed twice at the printed Table 2 values: for
-the network itself (the preset netlist of :mod:`formulations.networks`) and for the
-admittance as printed (:data:`formulations.paper.PRINTED_COEFFICIENTS`, A..J with
+the network itself (the preset netlist of :mod:`formulations.paper.presets`) and for the
+admittance as printed (:data:`formulations.paper.data.PRINTED_COEFFICIENTS`, A..J with
 1/Z = (A s^4 + .. + E)/(F s^4 + .. + J)), which differs from its network where
-:func:`formulations.networks.printed_disagreements` says so.
+:func:`formulations.paper.presets.printed_disagreements` says so.
 """
 from __future__ import annotations
 
@@ -18,8 +18,8 @@ from .verdict import check_admittance, check_netlist
 
 def printed_polys(name: str, values: dict) -> tuple[sp.Poly, sp.Poly]:
     """The printed numerator and denominator of ``name`` at ``values`` (SI), exactly."""
-    from formulations import paper
-    from formulations.networks import SYMBOLS, printed
+    from formulations.paper import data as paper
+    from formulations.paper.presets import SYMBOLS, printed
 
     subs = {SYMBOLS[k]: exact(v) for k, v in values.items()}
     c = {k: sp.Rational(expr.subs(subs)) for k, expr in printed(name).items()}
@@ -47,8 +47,8 @@ def paper_report() -> dict:
         ``network_verdict``, ``printed_verdict`` (:func:`summary` of each)) and
         ``markdown``.
     """
-    from formulations import paper
-    from formulations.networks import PRESETS, printed_disagreements
+    from formulations.paper import data as paper
+    from formulations.paper.presets import PRESETS, printed_disagreements
 
     rows = []
     for name in paper.NETWORKS:
@@ -67,7 +67,7 @@ def paper_report() -> dict:
 
 
 def _netlist(text):
-    from formulations.netlist import Netlist
+    from formulations.model.netlist import Netlist
 
     return Netlist.parse(text)
 

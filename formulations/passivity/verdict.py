@@ -101,9 +101,9 @@ def _netlist(netlist):
     if not isinstance(netlist, str):
         return netlist
     try:
-        from formulations.networks import resolve
+        from formulations.paper.presets import resolve
     except ImportError:
-        from formulations.netlist import Netlist
+        from formulations.model.netlist import Netlist
 
         return Netlist.parse(netlist)
     return resolve(netlist)
@@ -112,7 +112,7 @@ def _netlist(netlist):
 def _connected_part(netlist):
     """The elements reachable from the terminals: a floating sub-network carries no current
     but would make the nodal matrix singular."""
-    from formulations.netlist import Netlist
+    from formulations.model.netlist import Netlist
 
     reach, grown = {"a", "b"}, True
     while grown:

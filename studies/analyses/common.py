@@ -12,14 +12,14 @@ from pathlib import Path
 
 import numpy as np
 
-from formulations import paper
-from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from formulations.h2 import NotStable, evaluate
-from formulations.networks import resolve
-from formulations.quartercar import OUTPUTS, QuarterCar
-from formulations.retuned import best_damper
-from formulations.road import DEFAULT_NOISE_INTENSITY, Road
-from formulations.vehicle import Vehicle
+from formulations.paper import data as paper
+from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+from formulations.h2.lyapunov import NotStable, evaluate
+from formulations.paper.presets import resolve
+from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.problems.retuned import best_damper
+from formulations.model.road import DEFAULT_NOISE_INTENSITY, Road
+from formulations.model.vehicle import Vehicle
 
 from ..runs import record
 
@@ -146,7 +146,7 @@ def build_models(labels, optimised: dict, baseline_damping: float = DEFAULT_BASE
                  z0_star_damping: float | None = None, road: Road = Road(), vehicle: Vehicle = Vehicle()) -> dict:
     """``{label: (QuarterCar, params)}`` for ``Z0``, ``Z0*`` and preset networks with ``optimised[label]`` values.
 
-    Z0* is computed with :func:`formulations.retuned.best_damper` unless ``z0_star_damping`` is given.
+    Z0* is computed with :func:`formulations.problems.retuned.best_damper` unless ``z0_star_damping`` is given.
     """
     models = {}
     for label in labels:

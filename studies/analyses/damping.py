@@ -5,10 +5,10 @@ import math
 
 import numpy as np
 
-from formulations import paper
-from formulations import responses as resp
-from formulations.networks import resolve
-from formulations.vehicle import Vehicle
+from formulations.paper import data as paper
+from formulations.analysis import responses as resp
+from formulations.paper.presets import resolve
+from formulations.model.vehicle import Vehicle
 from solvers.result import jsonable
 
 from .common import _figure, _out, _write_csv
@@ -34,7 +34,7 @@ def equivalent_damping_ratio(values: dict, networks=("Z1", "Z3", "Z7"), out_dir=
     ``values`` is ``{network: SI values}`` (ours); ``dampers`` optional ``{label: c}`` drawn as the
     constant zeta of Eq. (18) (e.g. Z0 and Z0*). Also evaluates the paper's printed forms at
     its own values (Eq. (20)/(21) as printed, i.e. k |Z_e|; Eq. (22) as printed) and records
-    the symbolic check of Eq. (19)-(22) (:func:`formulations.responses.printed_eq22_check`).
+    the symbolic check of Eq. (19)-(22) (:func:`formulations.analysis.responses.printed_eq22_check`).
     """
     f = np.logspace(math.log10(f_min_hz), math.log10(f_max_hz), int(n_freq))
     k = vehicle.motor_constant

@@ -5,10 +5,10 @@ import math
 
 import numpy as np
 
-from formulations import responses as resp
-from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from formulations.quartercar import OUTPUTS
-from formulations.vehicle import Vehicle
+from formulations.analysis import responses as resp
+from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+from formulations.model.quartercar import OUTPUTS
+from formulations.model.vehicle import Vehicle
 from solvers.result import jsonable
 
 from .common import _figure, _model_provenance, _out, _road, _write_csv, build_models
@@ -29,7 +29,7 @@ def frequency_responses(models: dict | None = None, out_dir="results/frequency",
 
     ``per="road_displacement"`` (default): gain per metre of road displacement, BA in (m/s²)/m,
     SWS in m/m, DTL in N/m (speed-independent); ``per="white_noise"``: per unit of the road
-    white noise w, including the road filter (see :mod:`formulations.responses`).
+    white noise w, including the road filter (see :mod:`formulations.analysis.responses`).
 
     Returns per label the peak gain and its frequency of each output, the gains at
     ``report_hz``, and the ratio of each gain to the first label's (Z0 by convention) there.

@@ -6,9 +6,9 @@ import time
 
 import numpy as np
 
-from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from formulations.retuned import best_damper
-from formulations.vehicle import Vehicle
+from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+from formulations.problems.retuned import best_damper
+from formulations.model.vehicle import Vehicle
 from solvers.result import jsonable
 
 from ..problems import table2_problem

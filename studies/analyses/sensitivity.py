@@ -5,11 +5,11 @@ import time
 
 import numpy as np
 
-from formulations import responses as resp
-from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from formulations.networks import resolve
-from formulations.quartercar import OUTPUTS, QuarterCar
-from formulations.vehicle import Vehicle
+from formulations.analysis import responses as resp
+from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+from formulations.paper.presets import resolve
+from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.model.vehicle import Vehicle
 from solvers.result import jsonable
 
 from .common import UNITS, _figure, _out, _progress, _rms, _road, _write_csv
@@ -55,7 +55,7 @@ def sensitivity_maps(values: dict, network: str = "Z7", out_dir="results/sensiti
 
     ``values`` are the centre (our optimum, or ``paper.TABLE2_SI["Z7"]`` for the paper's own
     Table 6 box); the other elements stay at the centre. Every grid is one batched evaluation
-    (:func:`formulations.responses.batch_rms`: CasADi ``Function.map`` over the grid columns +
+    (:func:`formulations.analysis.responses.batch_rms`: CasADi ``Function.map`` over the grid columns +
     batched eigenvalue stability test); unstable points are NaN (grey in the maps). Plus a 1-D
     sweep of R over the same span (Fig. 12). Reports evaluations per second, the trend of each
     output along each axis through the centre, and the relative range over each map.

@@ -3,12 +3,12 @@ from __future__ import annotations
 
 import time
 
-from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from formulations.networks import resolve
-from formulations.quartercar import OUTPUTS, QuarterCar
-from formulations.retuned import best_damper
-from formulations.road import DEFAULT_NOISE_INTENSITY
-from formulations.vehicle import Vehicle
+from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+from formulations.paper.presets import resolve
+from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.problems.retuned import best_damper
+from formulations.model.road import DEFAULT_NOISE_INTENSITY
+from formulations.model.vehicle import Vehicle
 from solvers.result import jsonable
 
 from ..problems import table2_problem

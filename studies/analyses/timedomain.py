@@ -6,11 +6,11 @@ import time
 
 import numpy as np
 
-from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from formulations.quartercar import OUTPUTS
-from formulations.road import DEFAULT_NOISE_INTENSITY
-from formulations.simulate import simulate_many
-from formulations.vehicle import Vehicle
+from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+from formulations.model.quartercar import OUTPUTS
+from formulations.model.road import DEFAULT_NOISE_INTENSITY
+from formulations.analysis.simulate import simulate_many
+from formulations.model.vehicle import Vehicle
 from solvers.result import jsonable
 
 from .common import (PAPER_BY_SPEED, UNITS, _figure, _model_provenance, _out, _progress, _rms, _road, _write_csv,
@@ -35,7 +35,7 @@ def time_domain(models: dict | None = None, speeds=(10.0, 20.0, 30.0), out_dir="
     ``baseline_damping`` (Z0* retuned at 20 m/s). The designs stay fixed across speeds.
 
     Speed ``i`` uses seed ``seed + i``. Each simulation starts from the stationary
-    distribution and is discretised exactly (:func:`formulations.simulate.simulate_many`),
+    distribution and is discretised exactly (:func:`formulations.analysis.simulate.simulate_many`),
     so the simulated RMS differs from the H2 RMS by sampling error only: ``standard_error`` is
     the batch-means standard error (``batches`` batches), ``z`` = (simulated - H2) / standard error,
     and ``agrees`` means |z| <= :data:`AGREEMENT_SE`.

@@ -38,7 +38,7 @@ def _names(text, known, what):
 
 
 def run(args):
-    from formulations.networks import PRESETS
+    from formulations.paper.presets import PRESETS
     from solvers import SOLVERS
     from studies import bench
 

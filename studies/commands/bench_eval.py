@@ -3,10 +3,10 @@
 Every route starts from the parameter values and ends with the three RMS values
 (BA, SWS, DTL), so each includes building the state space from the parameters:
 
-* ``numpy``: :func:`formulations.h2.evaluate` (stability test, Bartels-Stewart, the
+* ``numpy``: :func:`formulations.h2.lyapunov.evaluate` (stability test, Bartels-Stewart, the
   numpy path's refinement where it needs it);
-* ``casadi_value``: :func:`formulations.h2_casadi.rms_function`, called through a CasADi
-  buffer (:class:`formulations.h2_casadi.BufferedFunction`, no per-call conversion);
+* ``casadi_value``: :func:`formulations.h2.graph.rms_function`, called through a CasADi
+  buffer (:class:`formulations.h2.graph.BufferedFunction`, no per-call conversion);
 * ``casadi_value_grad``: the same graph returning the RMS, the scalar objective
   ``f = sum_i log10 RMS_i`` and its exact gradient (one reverse sweep), as an
   optimiser asks for them; the text output also shows the full 3 x n Jacobian;
@@ -53,17 +53,17 @@ def register(sub):
 
 
 def _netlist_and_values(args):
-    from formulations.netlist import Netlist
+    from formulations.model.netlist import Netlist
     from studies.options import parse_values
 
     preset_name = None
     if args.network is not None:
         try:
-            from formulations.networks import resolve
+            from formulations.paper.presets import resolve
         except ModuleNotFoundError as exc:
-            if exc.name != "formulations.networks":
+            if exc.name != "formulations.paper.presets":
                 raise
-            raise UsageError("--network needs formulations.networks, which is not available; use --netlist") from None
+            raise UsageError("--network needs formulations.paper.presets, which is not available; use --netlist") from None
         net, preset_name = resolve(args.network), args.network
     else:
         net = Netlist.parse(args.netlist or DEFAULT_NETLIST)
@@ -76,7 +76,7 @@ def _netlist_and_values(args):
 
 def _preset_of(text):
     try:
-        from formulations.networks import PRESETS
+        from formulations.paper.presets import PRESETS
     except ModuleNotFoundError:
         return None
     return next((name for name, t in PRESETS.items() if t == text), None)
@@ -86,7 +86,7 @@ def _table2(name):
     if name is None:
         return None
     try:
-        from formulations.paper import TABLE2_SI
+        from formulations.paper.data import TABLE2_SI
     except ModuleNotFoundError:
         return None
     return dict(TABLE2_SI[name]) if name in TABLE2_SI else None
@@ -94,7 +94,7 @@ def _table2(name):
 
 def _points(model, center, vehicle, road):
     """POINTS distinct stable points within +-20 % (log) of ``center``, the centre first."""
-    from formulations.h2 import NotStable, evaluate
+    from formulations.h2.lyapunov import NotStable, evaluate
 
     rng = np.random.default_rng(2024)
     names = model.parameter_names
@@ -137,11 +137,11 @@ def run(args) -> int:
     import control
     from scipy import linalg
 
-    from formulations import h2_casadi
-    from formulations.h2 import evaluate
-    from formulations.quartercar import QuarterCar
-    from formulations.road import Road
-    from formulations.vehicle import Vehicle
+    from formulations.h2 import graph as h2_casadi
+    from formulations.h2.lyapunov import evaluate
+    from formulations.model.quartercar import QuarterCar
+    from formulations.model.road import Road
+    from formulations.model.vehicle import Vehicle
 
     if args.repeat < 1:
         raise UsageError("--repeat must be at least 1")

@@ -1,8 +1,8 @@
 """``hmdv calibrate``: fit c_pas and the noise intensity to the paper's Z0 rows."""
 from __future__ import annotations
 
-from formulations.calibration import calibrate
-from formulations.quartercar import OUTPUTS
+from formulations.paper.calibration import calibrate
+from formulations.model.quartercar import OUTPUTS
 from studies.cli import emit
 from studies.options import positive_float
 

@@ -1,9 +1,9 @@
 """``hmdv evaluate``: RMS responses of one suspension at one operating point."""
 from __future__ import annotations
 
-from formulations.baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from formulations.h2 import NotStable, evaluate
-from formulations.quartercar import QuarterCar
+from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+from formulations.h2.lyapunov import NotStable, evaluate
+from formulations.model.quartercar import QuarterCar
 from studies.cli import UsageError, emit
 from studies.options import add_road_args, add_suspension_args, parse_values, positive_float, road_from
 
@@ -25,10 +25,10 @@ def suspension_from(args):
     """(label, QuarterCar, default values) for --network / --netlist / --passive."""
     if getattr(args, "passive", False):
         return "Z0", QuarterCar(None), {}
-    from formulations.networks import resolve
+    from formulations.paper.presets import resolve
 
     if args.network:
-        from formulations.paper import TABLE2_SI
+        from formulations.paper.data import TABLE2_SI
 
         return args.network, QuarterCar(resolve(args.network)), dict(TABLE2_SI.get(args.network, {}))
     return args.netlist, QuarterCar(resolve(args.netlist)), {}

@@ -15,7 +15,7 @@ def register(sub):
 
 def describe(name: str) -> dict:
     """One network as the JSON object of ``hmdv networks --json``."""
-    from formulations.networks import PRESETS, derived_coefficients, expression_text, printed_disagreements
+    from formulations.paper.presets import PRESETS, derived_coefficients, expression_text, printed_disagreements
 
     coefficients = derived_coefficients(name)
     return {
@@ -27,7 +27,7 @@ def describe(name: str) -> dict:
 
 
 def _text(payload: list[dict]) -> str:
-    from formulations.networks import degrees, derived_coefficients
+    from formulations.paper.presets import degrees, derived_coefficients
 
     lines = [f"{'name':<5} {'netlist':<36} {'deg num/den':<12} printed coefficients that differ"]
     for item in payload:
@@ -40,7 +40,7 @@ def _text(payload: list[dict]) -> str:
 
 
 def run(args) -> int:
-    from formulations.networks import PRESETS
+    from formulations.paper.presets import PRESETS
 
     payload = [describe(name) for name in PRESETS]
     emit(args, payload, "" if getattr(args, "json", False) else _text(payload))

@@ -88,7 +88,7 @@ def run(args):
     front = run_["fronts"][label]
     peer = None
     if args.peer:
-        from formulations.pareto import pareto_problem
+        from formulations.problems.pareto import pareto_problem
 
         n_evals = peer_evals or 10 * max(1, front["evaluations"]["total"])
         from tqdm import tqdm

@@ -93,7 +93,7 @@ def _verdict_function(args):
         network, values = (args.network if args.network is not None else args.netlist), parse_values(args.values)
         if not values:
             raise UsageError("--values is empty")
-    from formulations.networks import resolve
+    from formulations.paper.presets import resolve
 
     netlist = resolve(network)
     netlist.check_values(values)  # one-line error before any work

@@ -1,6 +1,6 @@
 """Pareto fronts of comfort (RMS BA) against tyre load (RMS DTL), subject to SWS <= SWS_pas.
 
-The problems are :mod:`formulations.pareto`; this package puts them behind the solver
+The problems are :mod:`formulations.problems.pareto`; this package puts them behind the solver
 interface (:class:`ScalarisedProblem`, like :class:`studies.problems.SuspensionProblem`)
 and computes the fronts.
 
@@ -61,12 +61,12 @@ the exact conventional front.
 Peer
 ----
 :func:`nsga2_front`: pymoo NSGA-II on the bi-objective problem
-(:class:`formulations.pareto.ParetoProblem`), numpy RMS, constraint SWS <= SWS_pas,
+(:class:`formulations.problems.pareto.ParetoProblem`), numpy RMS, constraint SWS <= SWS_pas,
 unstable points infeasible; its evaluation budget is reported beside the IPOPT one.
 """
 from __future__ import annotations
 
-from formulations.networks import PRESETS
+from formulations.paper.presets import PRESETS
 
 from .adapter import Budget, ScalarisedProblem, _ipopt, provenance
 from .front import _finish, _point, eps_grid

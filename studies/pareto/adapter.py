@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from formulations.pareto import ParetoProblem
+from formulations.problems.pareto import ParetoProblem
 from solvers import SOLVERS, Result
 
 from ..problems import SuspensionProblem
@@ -11,7 +11,7 @@ from .settings import IPOPT_OPTIONS
 
 
 class ScalarisedProblem(SuspensionProblem):
-    """A :class:`formulations.pareto.Scalarised` problem behind the solvers' interface."""
+    """A :class:`formulations.problems.pareto.Scalarised` problem behind the solvers' interface."""
 
     def __init__(self, label: str, scalarised):
         super().__init__(label, scalarised.problem.table2, scalarised, f"pareto:{label}:{scalarised.tag}")

@@ -5,8 +5,8 @@ import math
 
 import numpy as np
 
-from formulations.pareto import ParetoProblem, nondominated
-from formulations.quartercar import OUTPUTS
+from formulations.problems.pareto import ParetoProblem, nondominated
+from formulations.model.quartercar import OUTPUTS
 
 from .adapter import Budget, provenance
 from .quality import front_ratios, hypervolume

@@ -5,7 +5,7 @@ import time
 
 import numpy as np
 
-from formulations.pareto import OBJECTIVES, ParetoProblem, damper_paths, nondominated
+from formulations.problems.pareto import OBJECTIVES, ParetoProblem, damper_paths, nondominated
 from solvers import Result
 
 from .adapter import Budget, ScalarisedProblem, _ipopt
@@ -37,7 +37,7 @@ def network_front(pp: ParetoProblem, points: int = DEFAULTS["points"], client=No
     Parameters
     ----------
     pp : ParetoProblem
-        From :func:`formulations.pareto.pareto_problem`.
+        From :func:`formulations.problems.pareto.pareto_problem`.
     points : int
         Number of eps values (front points before the non-dominance filter).
     client : distributed.Client or None

@@ -5,7 +5,7 @@ import time
 
 import numpy as np
 
-from formulations.pareto import ParetoProblem
+from formulations.problems.pareto import ParetoProblem
 
 from .front import _finish, _point
 from .settings import DEFAULTS

@@ -6,8 +6,8 @@ import time
 
 import numpy as np
 
-from formulations.pareto import ParetoProblem, nondominated
-from formulations.quartercar import OUTPUTS
+from formulations.problems.pareto import ParetoProblem, nondominated
+from formulations.model.quartercar import OUTPUTS
 
 from .front import _finish, _point, eps_grid
 from .quality import is_monotone

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from formulations import paper
-from formulations.networks import PRESETS
-from formulations.pareto import ParetoProblem, pareto_problem
+from formulations.paper import data as paper
+from formulations.paper.presets import PRESETS
+from formulations.problems.pareto import ParetoProblem, pareto_problem
 from solvers.result import jsonable
 
 from .network import network_front

@@ -1,8 +1,8 @@
 """Settings of the Pareto study: defaults, tolerances, the hypervolume reference, the printed points."""
 from __future__ import annotations
 
-from formulations import paper
-from formulations.networks import PRESETS
+from formulations.paper import data as paper
+from formulations.paper.presets import PRESETS
 
 #: Hypervolume reference in (BA / BA_pas, DTL / DTL_pas): 30 % worse than Z0 in comfort, 10 %
 #: worse in tyre load. Shared by every front, network or conventional, at any speed.

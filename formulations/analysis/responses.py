@@ -5,7 +5,7 @@ are composed in :mod:`studies.analyses`).
 
 Frequency response normalisation
 --------------------------------
-:meth:`formulations.quartercar.QuarterCar.state_space` realises the map from the road
+:meth:`formulations.model.quartercar.QuarterCar.state_space` realises the map from the road
 white noise ``w`` (E[w(t) w(t+tau)] = q delta(tau)) to (BA, SWS, DTL), with the road
 displacement z_r as the last state. Two normalisations are offered:
 
@@ -33,10 +33,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import h2
-from .quartercar import OUTPUTS, QuarterCar
-from .road import Road
-from .vehicle import Vehicle
+from formulations.h2 import lyapunov as h2
+from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.model.road import Road
+from formulations.model.vehicle import Vehicle
 
 PER = ("road_displacement", "white_noise")
 
@@ -95,7 +95,7 @@ def equivalent_damping_ratio(netlist, values: dict, freqs_hz, vehicle: Vehicle =
 
 def _printed_coefficients(name: str, values: dict) -> dict:
     """The paper's printed A..J of ``name`` (Eq. 9/11/13, Appendix) at the element values."""
-    from .networks import SYMBOLS, printed
+    from formulations.paper.presets import SYMBOLS, printed
 
     subs = {SYMBOLS[k]: float(v) for k, v in values.items() if k in SYMBOLS}
     return {k: float(e.subs(subs)) for k, e in printed(name).items()}
@@ -186,8 +186,8 @@ def printed_eq22_check() -> dict:
 def _state_matrix_function(key, vehicle: Vehicle, road: Road):
     import casadi as ca
 
-    from .h2_casadi import CASADI
-    from .quartercar import make_quarter_car
+    from formulations.h2.graph import CASADI
+    from formulations.model.quartercar import make_quarter_car
 
     model = make_quarter_car(key)
     p = ca.SX.sym("p", len(model.parameter_names))
@@ -206,9 +206,9 @@ def batch_rms(model: QuarterCar, P, road: Road = Road(), vehicle: Vehicle = Vehi
 
     The RMS of all columns comes from one mapped CasADi call (``Function.map``), the state
     matrices of all columns from another; stability is decided from batched numpy eigenvalues
-    exactly as :func:`formulations.h2_casadi.evaluate_casadi` does point by point: columns whose
+    exactly as :func:`formulations.h2.graph.evaluate_casadi` does point by point: columns whose
     eigenvalues all lie in the trusted band keep the CasADi value, clearly unstable ones get NaN,
-    and the few in between go to :func:`formulations.h2.evaluate` (NaN where it finds no RMS).
+    and the few in between go to :func:`formulations.h2.lyapunov.evaluate` (NaN where it finds no RMS).
 
     Returns
     -------
@@ -217,8 +217,8 @@ def batch_rms(model: QuarterCar, P, road: Road = Road(), vehicle: Vehicle = Vehi
         ``n_trusted``, ``n_fallback``, ``n_unstable`` and wall times ``casadi_s``, ``eig_s``,
         ``fallback_s``, ``total_s``.
     """
-    from .h2 import TRUSTED_EPS
-    from .h2_casadi import rms_function
+    from formulations.h2.lyapunov import TRUSTED_EPS
+    from formulations.h2.graph import rms_function
 
     P = np.asarray(P, dtype=float)
     if P.ndim == 1:

@@ -15,7 +15,7 @@ Noise convention. With q = 1/2 the one-sided temporal PSD of z_r above the
 cut-on frequency is G_q n0^2 u / f^2, exactly the ISO 8608 spectrum; q = 1 is the
 other common reading (unit-intensity white noise), which doubles the road
 variance. The paper states neither, so :data:`DEFAULT_NOISE_INTENSITY` is the value
-fitted to the paper's conventional-suspension rows (see :mod:`formulations.calibration`).
+fitted to the paper's conventional-suspension rows (see :mod:`formulations.paper.calibration`).
 """
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ The bridge has terminals ``a``, ``b``, internal nodes ``c``, ``d`` and the five 
 resistor on them gives 30 placements, which fall into 9 classes under the bridge
 symmetries (swap c<->d, swap a<->b): the paper's nine structures (Fig. 3, which we
 cannot read). :func:`identify` finds, for every printed admittance
-(:data:`formulations.paper.PRINTED_COEFFICIENTS`), the labelled network whose derived
+(:data:`formulations.paper.data.PRINTED_COEFFICIENTS`), the labelled network whose derived
 admittance agrees with it in the most coefficients. Derived formulas are the truth;
 :func:`printed_disagreements` lists where the paper's print differs from them.
 
@@ -27,8 +27,8 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
-from . import paper
-from .netlist import Netlist, NetlistError
+from formulations.paper import data as paper
+from formulations.model.netlist import Netlist, NetlistError
 
 EDGES = ("a-c", "a-d", "c-b", "d-b", "c-d")
 #: node permutations that map the bridge onto itself with the terminal pair kept

@@ -7,9 +7,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import linalg
 
-from .quartercar import OUTPUTS, QuarterCar
-from .road import Road
-from .vehicle import Vehicle
+from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.model.road import Road
+from formulations.model.vehicle import Vehicle
 
 _EPS = np.finfo(float).eps
 #: Below Re(lambda) = -TRUSTED_EPS ||A||_1 for every eigenvalue, one solve and one refinement step suffice.
@@ -117,7 +117,7 @@ def evaluate(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehi
 
     Examples
     --------
-    >>> from formulations.quartercar import QuarterCar
+    >>> from formulations.model.quartercar import QuarterCar
     >>> r = evaluate(QuarterCar(None), {"c": 1500.0})
     >>> 0.5 < r.BA < 3
     True

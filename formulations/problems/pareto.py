@@ -3,7 +3,7 @@
 The paper minimises the dynamic tyre load alone. Here both RMS body acceleration
 (BA, m/s^2) and RMS dynamic tyre load (DTL, N) are minimised, subject to the
 working-space limit SWS <= SWS_pas of the conventional suspension Z0 and the element
-box of :class:`formulations.table2.Table2`:
+box of :class:`formulations.problems.table2.Table2`:
 
     min (BA / BA_pas, DTL / DTL_pas)   s.t.  SWS / SWS_pas - 1 <= 0,   lower <= x <= upper,
 
@@ -11,7 +11,7 @@ in the log10 element values ``x`` (the Table 2 decision vector). The paper's
 ``DTL <= DTL_pas`` constraint is dropped: the front runs on into the region where a
 network buys body acceleration with tyre load.
 
-Two scalarisations (everything is reused from :class:`~formulations.table2.Table2`:
+Two scalarisations (everything is reused from :class:`~formulations.problems.table2.Table2`:
 bounds, element values, numpy RMS, baseline, and its CasADi expressions):
 
 * :meth:`ParetoProblem.epsilon` -- epsilon-constraint: ``min DTL / DTL_pas`` s.t.
@@ -34,10 +34,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .quartercar import OUTPUTS, QuarterCar
-from .road import Road
-from .table2 import CONSTRAINTS as TABLE2_CONSTRAINTS
-from .table2 import Table2
+from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.model.road import Road
+from formulations.problems.table2 import CONSTRAINTS as TABLE2_CONSTRAINTS
+from formulations.problems.table2 import Table2
 
 OBJECTIVES = ("BA", "DTL")
 #: damper range of the conventional front in N s/m (the box of log10 c)
@@ -188,7 +188,7 @@ def pareto_problem(network: str | None, speed_m_s: float = 20.0, noise_intensity
         if not (0 < lo < hi and math.isfinite(hi)):
             raise ValueError(f"damper range must be 0 < low < high, got {passive_range}")
         return ParetoProblem(Table2(QuarterCar(None), lower_si=lo, upper_si={"c": hi}, **kwargs), "Z0")
-    from .networks import resolve
+    from formulations.paper.presets import resolve
 
     return ParetoProblem(Table2(QuarterCar(resolve(network)), **kwargs), network)
 
@@ -200,7 +200,7 @@ def damper_paths(netlist) -> list[tuple[str, ...]]:
     a resistor in series with one cannot damp the body. A network with no such path has no
     damping path at body frequencies, so it cannot meet SWS <= SWS_pas.
 
-    >>> from .networks import resolve
+    >>> from formulations.paper.presets import resolve
     >>> damper_paths(resolve("Z7"))
     [('R', 'L2', 'L1')]
     >>> damper_paths(resolve("Z1"))

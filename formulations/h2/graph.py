@@ -1,8 +1,8 @@
 """RMS responses as H2 norms inside a CasADi graph, with exact derivatives.
 
 The physics is not repeated here: :data:`CASADI` implements the small backend
-interface of :meth:`formulations.circuit.Circuit.assemble`, so
-:meth:`formulations.quartercar.QuarterCar.state_space` builds the very same
+interface of :meth:`formulations.model.circuit.Circuit.assemble`, so
+:meth:`formulations.model.quartercar.QuarterCar.state_space` builds the very same
 ``(A, B, C)`` formulas as the numpy path, only as a CasADi ``SX`` graph in the
 parameter vector ``p`` (SI values in ``model.parameter_names`` order).
 
@@ -43,13 +43,13 @@ no double-precision vech solve is reliable: measured errors go up to 1e-1, 1e-2 
 at exact damping ratios above 1e-9, and further double-precision refinement
 stagnates. The numpy path resolves those points with extended-precision refinement;
 :func:`evaluate_casadi` hands them to it, and graph users (IPOPT) should keep designs
-in the trusted band or re-check optima with :func:`formulations.h2.evaluate`.
+in the trusted band or re-check optima with :func:`formulations.h2.lyapunov.evaluate`.
 
 Stability. The graph evaluates whatever the linear system gives: for an unstable
 loop it returns a finite but meaningless number (or NaN). The CasADi value is only
-meaningful where :func:`formulations.h2.is_stable` holds (and accurate where
+meaningful where :func:`formulations.h2.lyapunov.is_stable` holds (and accurate where
 :func:`in_trusted_band` holds); :func:`evaluate_casadi` checks that with the numpy
-eigenvalue test and raises :class:`formulations.h2.NotStable` otherwise.
+eigenvalue test and raises :class:`formulations.h2.lyapunov.NotStable` otherwise.
 :func:`stability_indicator_expression` is a cheap, necessary-only companion inside the graph.
 """
 from __future__ import annotations
@@ -59,11 +59,11 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from . import h2
-from .h2 import RMS, NotStable, in_trusted_band
-from .quartercar import OUTPUTS, QuarterCar
-from .road import Road
-from .vehicle import Vehicle
+from formulations.h2 import lyapunov as h2
+from formulations.h2.lyapunov import RMS, NotStable, in_trusted_band
+from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.model.road import Road
+from formulations.model.vehicle import Vehicle
 
 #: CasADi linear-solver plugin for the vech Lyapunov system and its options; ``cache`` keeps the
 #: last factorization so refinement and derivative solves with the same matrix reuse it; with
@@ -85,7 +85,7 @@ def _m(a):
 
 
 class _CasadiOps:
-    """``SX`` backend for :meth:`formulations.circuit.Circuit.assemble` (same interface as ``NUMPY``).
+    """``SX`` backend for :meth:`formulations.model.circuit.Circuit.assemble` (same interface as ``NUMPY``).
 
     Vectors are CasADi column vectors where numpy uses 1-D arrays (``diag_of``,
     ``sqrt``); every method accepts numpy constants, python floats and ``SX``.
@@ -273,7 +273,7 @@ def _key(model: QuarterCar):
 
 @lru_cache(maxsize=64)
 def _graph_cached(key, vehicle: Vehicle, road: Road) -> _Graph:
-    from .quartercar import make_quarter_car
+    from formulations.model.quartercar import make_quarter_car
 
     return _Graph(make_quarter_car(key), vehicle, road)
 
@@ -304,7 +304,7 @@ def rms_expression(model: QuarterCar, p_sym, vehicle: Vehicle = Vehicle(), road:
     """Symbolic 3x1 RMS [BA, SWS, DTL] for composition in larger MX graphs (e.g. IPOPT problems).
 
     ``p_sym`` is an ``casadi.MX`` column of the SI parameter values in ``model.parameter_names``
-    order. The expression is only meaningful where :func:`formulations.h2.is_stable` holds.
+    order. The expression is only meaningful where :func:`formulations.h2.lyapunov.is_stable` holds.
     """
     return ca.sqrt(variance_expression(model, p_sym, vehicle, road))
 
@@ -316,7 +316,7 @@ def stability_indicator_expression(model: QuarterCar, p_sym, vehicle: Vehicle = 
     <= 0 (or NaN) proves the CasADi RMS meaningless. A positive value is also sufficient when
     (A, B) is controllable (inertia theorem), which uncontrollable or deflated modes break (they
     give a zero pivot), and it is no margin: P blows up, not to zero, as a mode crosses the axis.
-    Decide stability with :func:`formulations.h2.is_stable` (as :func:`evaluate_casadi` does).
+    Decide stability with :func:`formulations.h2.lyapunov.is_stable` (as :func:`evaluate_casadi` does).
     """
     _check_symbol(model, p_sym)
     g = _graph(model, vehicle, road)
@@ -325,7 +325,7 @@ def stability_indicator_expression(model: QuarterCar, p_sym, vehicle: Vehicle = 
 
 @lru_cache(maxsize=64)
 def _functions(key, vehicle: Vehicle, road: Road) -> dict:
-    from .quartercar import make_quarter_car
+    from formulations.model.quartercar import make_quarter_car
 
     model = make_quarter_car(key)
     p = ca.MX.sym("p", len(model.parameter_names))
@@ -345,7 +345,7 @@ def rms_function(model: QuarterCar, vehicle: Vehicle = Vehicle(), road: Road = R
     """``casadi.Function`` p -> 3x1 RMS [BA, SWS, DTL], built once per (netlist text, vehicle, road).
 
     ``p`` holds the SI values in ``model.parameter_names`` order (``("c",)`` for the passive
-    damper). Only meaningful where :func:`formulations.h2.is_stable` holds.
+    damper). Only meaningful where :func:`formulations.h2.lyapunov.is_stable` holds.
     """
     return _functions(_key(model), vehicle, road)["rms"]
 
@@ -376,14 +376,14 @@ def parameter_vector(model: QuarterCar, params: dict) -> np.ndarray:
 def evaluate_casadi(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehicle = Vehicle()) -> RMS:
     """RMS of (BA, SWS, DTL) through the CasADi graph, after the numpy eigenvalue test.
 
-    Raises :class:`formulations.h2.NotStable` where the loop has no (resolvable) RMS. Where
+    Raises :class:`formulations.h2.lyapunov.NotStable` where the loop has no (resolvable) RMS. Where
     :func:`in_trusted_band` holds the value comes from :func:`rms_function`; the few stable
     loops outside it (see the module notes; about half of the log-uniform element box) are left to the numpy path's extended-precision
     refinement, which also decides whether they have an RMS at all.
 
     Examples
     --------
-    >>> from formulations.quartercar import QuarterCar
+    >>> from formulations.model.quartercar import QuarterCar
     >>> r = evaluate_casadi(QuarterCar(None), {"c": 1500.0})
     >>> 0.5 < r.BA < 3
     True

@@ -21,9 +21,9 @@ from functools import cached_property
 
 import numpy as np
 
-from .circuit import NUMPY, Branch, Circuit
-from .netlist import Netlist, NetlistError
-from .vehicle import Vehicle
+from formulations.model.circuit import NUMPY, Branch, Circuit
+from formulations.model.netlist import Netlist, NetlistError
+from formulations.model.vehicle import Vehicle
 
 OUTPUTS = ("BA", "SWS", "DTL")
 #: Rate (1/s) given to deflated conserved modes; any positive value gives the same RMS.

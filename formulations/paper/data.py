@@ -4,7 +4,7 @@ Source: X. Yang, Y. Yan, Y. Shen, X. Liu, Z. Wang, "Optimal design and dynamic
 performance analysis of HMDV suspension based on bridge network" -- Eq. (8)-(13), Appendix
 (A1)-(A12) and Tables 2-6. Values are copied as printed, typos included; nothing
 here is corrected. Where a printed formula and its derivation differ, the derivation
-(:mod:`formulations.networks`) is the truth; the print is kept for comparison.
+(:mod:`formulations.paper.presets`) is the truth; the print is kept for comparison.
 
 Units: ``*_mF_mH`` tables are in the paper's units (C in mF, L in mH, R in ohm);
 every other table is SI (F, H, ohm, m/s^2, m, N).

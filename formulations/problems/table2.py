@@ -17,11 +17,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from .h2 import NotStable, evaluate
-from .quartercar import OUTPUTS, QuarterCar
-from .road import Road
-from .vehicle import Vehicle
+from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+from formulations.h2.lyapunov import NotStable, evaluate
+from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.model.road import Road
+from formulations.model.vehicle import Vehicle
 
 LOWER_SI = 1e-9
 UPPER_SI = {"L": 0.8, "C": 0.8, "R": 1000.0}
@@ -34,7 +34,7 @@ class Table2:
 
     Examples
     --------
-    >>> from formulations.netlist import Netlist
+    >>> from formulations.model.netlist import Netlist
     >>> p = Table2(QuarterCar(Netlist.parse("a-b:R")))
     >>> p.upper_log10.tolist()
     [3.0]
@@ -83,7 +83,7 @@ class Table2:
         """(x, J, g) as CasADi expressions in the log10 variables, for NLP solvers."""
         import casadi as cs
 
-        from .h2_casadi import rms_expression
+        from formulations.h2.graph import rms_expression
 
         x = cs.MX.sym("x", len(self.names))
         p = cs.exp(math.log(10.0) * x)

@@ -15,10 +15,10 @@ import numpy as np
 from scipy import linalg
 from scipy.linalg import block_diag
 
-from .h2 import NotStable, gramian, is_stable
-from .quartercar import OUTPUTS, QuarterCar
-from .road import Road
-from .vehicle import Vehicle
+from formulations.h2.lyapunov import NotStable, gramian, is_stable
+from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.model.road import Road
+from formulations.model.vehicle import Vehicle
 
 
 @dataclass(frozen=True)

@@ -1,14 +1,14 @@
 """Z0*: the conventional spring-damper with its damping retuned by the paper's own problem.
 
 The paper compares its bridge networks with a conventional suspension Z0 whose damper
-c_pas is fixed (and never stated; :mod:`formulations.baseline` holds the calibrated
+c_pas is fixed (and never stated; :mod:`formulations.defaults` holds the calibrated
 value). A fair comparison also gives the *damper* the optimisation the networks get:
 Z0* is the damper c that solves Eq. (15)-(17) itself,
 
     min_c  DTL(c) / DTL_pas   s.t.  BA(c) <= BA_pas,  SWS(c) <= SWS_pas,  DTL(c) <= DTL_pas,
 
 with the same baseline (Z0 with c_pas, same road and vehicle) as the networks'
-problem (:class:`formulations.table2.Table2`). It is one-dimensional, so it is solved
+problem (:class:`formulations.problems.table2.Table2`). It is one-dimensional, so it is solved
 essentially exactly: a dense log grid (plus c_pas itself, which is feasible by
 construction), then a bounded scalar minimisation on the two grid cells around the
 best feasible grid point and a bisection of each feasibility boundary inside them;
@@ -25,11 +25,11 @@ import math
 import numpy as np
 from scipy import optimize
 
-from .baseline import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from .quartercar import QuarterCar
-from .road import Road
-from .table2 import CONSTRAINTS, Table2
-from .vehicle import Vehicle
+from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+from formulations.model.quartercar import QuarterCar
+from formulations.model.road import Road
+from formulations.problems.table2 import CONSTRAINTS, Table2
+from formulations.model.vehicle import Vehicle
 
 #: Search interval of the damping, N s/m (the Table 1 optimum is near 1.2e3).
 DAMPING_BOUNDS_NS_PER_M = (10.0, 1e5)

@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .h2 import evaluate
-from .quartercar import OUTPUTS, QuarterCar
-from .road import Road
-from .vehicle import Vehicle
+from formulations.h2.lyapunov import evaluate
+from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.model.road import Road
+from formulations.model.vehicle import Vehicle
 
 #: search interval for c_pas in N s/m
 DAMPING_BOUNDS_NS_PER_M = (50.0, 2.0e4)
@@ -36,7 +36,7 @@ class Calibration:
 
 def paper_baseline_rows() -> dict[float, dict[str, float]]:
     """The paper's Z0 rows, keyed by speed in m/s."""
-    from .paper import TABLE3, TABLE4_10MS, TABLE5_30MS
+    from formulations.paper.data import TABLE3, TABLE4_10MS, TABLE5_30MS
 
     return {10.0: TABLE4_10MS["Z0"], 20.0: TABLE3["Z0"], 30.0: TABLE5_30MS["Z0"]}
 
