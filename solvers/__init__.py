@@ -14,6 +14,7 @@ from collections.abc import Mapping
 from importlib import import_module
 
 from .problem import BaseProblem, EvalCounter, Evaluation, FunctionProblem, Problem, solver_cache
+from .errors import SolverInputError
 from .result import Result
 
 __all__ = ["SOLVERS", "get_solver", "Problem", "BaseProblem", "FunctionProblem",
@@ -51,5 +52,5 @@ SOLVERS: Mapping = _LazySolvers()
 def get_solver(name: str):
     """``solve`` function of solver ``name`` (KeyError lists the known names)."""
     if name not in _MODULES:
-        raise KeyError(f"unknown solver {name!r}; known: {sorted(_MODULES)}")
+        raise SolverInputError(f"unknown solver {name!r}; known: {sorted(_MODULES)}")
     return SOLVERS[name]

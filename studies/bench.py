@@ -20,7 +20,7 @@ def run_all(networks, solvers, seeds, out_dir, scheduler=None, budgets=None, spe
             progress=True, multistart_starts=8, noise_intensity=None, baseline_damping=None) -> list[dict]:
     """Run every (network, solver, seed); finished runs are read back from ``out_dir/runs.jsonl``."""
     from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
-    from formulations.model.road import DEFAULT_NOISE_INTENSITY
+    from formulations.defaults import DEFAULT_NOISE_INTENSITY
 
     q = noise_intensity or DEFAULT_NOISE_INTENSITY
     c = baseline_damping or DEFAULT_BASELINE_DAMPING_NS_PER_M

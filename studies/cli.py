@@ -2,14 +2,17 @@
 
 Each sub-command lives in its own module under :mod:`studies.commands` and exposes
 ``register(subparsers)``. Errors a user can cause end in one line on stderr and exit
-status 2; nothing is printed as a traceback.
+status 2; an error that is not the user's (a bug) keeps its traceback and
+exit status 1.
 """
 from __future__ import annotations
 
 import argparse
 import importlib
-import json
 import sys
+
+from formulations.errors import InputError
+from solvers.errors import SolverInputError
 
 #: sub-command modules, in the order ``hmdv --help`` lists them
 COMMANDS = (
@@ -18,13 +21,9 @@ COMMANDS = (
 )
 
 
-from studies.options import UsageError  # defined there so `python -m studies.cli` sees one class
-
-def _user_errors():
-    from formulations.model.circuit import CircuitError
-    from formulations.model.netlist import NetlistError
-
-    return (UsageError, NetlistError, CircuitError, ValueError, FileNotFoundError, KeyError)
+def _user_errors() -> tuple[type, ...]:
+    """Errors that mean bad input: one line and exit 2. Anything else is a bug and keeps its traceback."""
+    return (InputError, SolverInputError)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -38,13 +37,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="hmdv", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"studies.commands.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"studies.commands.{name}":
-                continue
-            raise
-        module.register(sub)
+        importlib.import_module(f"studies.commands.{name}").register(sub)
     return parser
 
 
@@ -65,24 +58,6 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"hmdv {args.command}: interrupted; finished work is kept", file=sys.stderr)
         return 130
-
-
-def emit(args, payload, text: str):
-    """Print ``payload`` as JSON with ``--json``, else the human-readable ``text``."""
-    if getattr(args, "json", False):
-        print(json.dumps(payload, indent=2, default=_jsonable))
-    else:
-        print(text)
-
-
-def _jsonable(x):
-    import numpy as np
-
-    if isinstance(x, np.generic):
-        return x.item()
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    raise TypeError(f"not JSON serialisable: {type(x).__name__}")
 
 
 if __name__ == "__main__":

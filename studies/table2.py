@@ -82,7 +82,8 @@ def retuned_row(setting=None) -> dict:
     """Z0*: the conventional damper with c chosen by the same problem."""
     from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
     from formulations.problems.retuned import best_damper
-    from formulations.model.road import DEFAULT_NOISE_INTENSITY, Road
+    from formulations.defaults import DEFAULT_NOISE_INTENSITY
+from formulations.model.road import Road
 
     setting = setting or {}
     road = Road(noise_intensity=setting.get("noise_intensity") or DEFAULT_NOISE_INTENSITY)

@@ -72,7 +72,7 @@ def test_optimize_json_has_exactly_the_documented_keys(capsys):
 
 def test_calibrate_json_shape_and_defaults_are_the_fit(capsys):
     from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
-    from formulations.model.road import DEFAULT_NOISE_INTENSITY
+    from formulations.defaults import DEFAULT_NOISE_INTENSITY
 
     out = run_json(capsys, "calibrate")
     assert set(out) == {"damping_Ns_per_m", "noise_intensity", "rows"}

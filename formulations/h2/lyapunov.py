@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import linalg
 
+from formulations.errors import NotStable
 from formulations.model.quartercar import OUTPUTS, QuarterCar
 from formulations.model.road import Road
 from formulations.model.vehicle import Vehicle
@@ -19,10 +20,6 @@ TRUSTED_EPS = 1e4 * _EPS
 #: equation is numerically singular does not settle and is reported as not stable.
 SETTLE_RTOL = 1e-7
 REFINE_STEPS = 4
-
-
-class NotStable(ArithmeticError):
-    """The closed loop is unstable or marginally stable: it has no finite RMS."""
 
 
 @dataclass(frozen=True)

@@ -24,6 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from formulations.errors import InputError
+
 PRIORITY = {"V": 0, "C": 1, "R": 2, "L": 3}
 
 
@@ -37,7 +39,7 @@ class Branch:
     node_n: str
 
 
-class CircuitError(ValueError):
+class CircuitError(InputError):
     """The circuit cannot be put in state form (e.g. the source drives a capacitor loop)."""
 
 

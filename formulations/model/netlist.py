@@ -14,11 +14,13 @@ from functools import cached_property
 
 import numpy as np
 
+from formulations.errors import InputError
+
 KINDS = ("R", "L", "C")
 _EDGE = re.compile(r"^([A-Za-z_]\w*)-([A-Za-z_]\w*):([RLC]\w*)$")
 
 
-class NetlistError(ValueError):
+class NetlistError(InputError):
     """A netlist or an element value that cannot describe a passive network."""
 
 

@@ -14,7 +14,7 @@ with n00 = 0.011 1/m, n0 = 0.1 1/m, G_q(n0) = 256e-6 m^3 (class C).
 Noise convention. With q = 1/2 the one-sided temporal PSD of z_r above the
 cut-on frequency is G_q n0^2 u / f^2, exactly the ISO 8608 spectrum; q = 1 is the
 other common reading (unit-intensity white noise), which doubles the road
-variance. The paper states neither, so :data:`DEFAULT_NOISE_INTENSITY` is the value
+variance. The paper states neither, so :data:`formulations.defaults.DEFAULT_NOISE_INTENSITY` is the value
 fitted to the paper's conventional-suspension rows (see :mod:`formulations.paper.calibration`).
 """
 from __future__ import annotations
@@ -22,12 +22,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-#: q fitted jointly with the baseline damper to the paper's nine Z0 numbers (Tables 3-5), within 5%
-#: of the ISO 8608 value 1/2 (``hmdv calibrate`` recomputes it).
-DEFAULT_NOISE_INTENSITY = 0.4764
-#: q that reproduces the ISO 8608 one-sided displacement PSD G_q n0^2 u / f^2.
-ISO8608_NOISE_INTENSITY = 0.5
-
+from formulations.defaults import DEFAULT_NOISE_INTENSITY, DEFAULT_SPEED_M_S
+from formulations.errors import InputError
 
 @dataclass(frozen=True)
 class Road:
@@ -40,7 +36,7 @@ class Road:
     1.3823
     """
 
-    speed_m_s: float = 20.0
+    speed_m_s: float = DEFAULT_SPEED_M_S
     roughness_m3: float = 256e-6
     lower_wavenumber_per_m: float = 0.011
     reference_wavenumber_per_m: float = 0.1
@@ -51,7 +47,7 @@ class Road:
                      "reference_wavenumber_per_m", "noise_intensity"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+                raise InputError(f"{name} must be a positive finite number, got {value!r}")
 
     @property
     def decay_per_s(self) -> float:

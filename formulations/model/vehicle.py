@@ -3,6 +3,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+from formulations.errors import InputError
+
 
 @dataclass(frozen=True)
 class Vehicle:
@@ -49,9 +51,9 @@ class Vehicle:
                      "motor_stiffness_N_per_m", "tyre_stiffness_N_per_m", "thrust_N_per_A", "emf_V_s_per_m"):
             value = getattr(self, name)
             if not value > 0:
-                raise ValueError(f"{name} must be positive, got {value!r}")
+                raise InputError(f"{name} must be positive, got {value!r}")
         if not 0 <= self.magnetic_stiffness_N_per_m < self.motor_stiffness_N_per_m:
-            raise ValueError("magnetic_stiffness_N_per_m must lie in [0, motor_stiffness_N_per_m)")
+            raise InputError("magnetic_stiffness_N_per_m must lie in [0, motor_stiffness_N_per_m)")
 
     @property
     def motor_constant(self) -> float:

@@ -22,7 +22,8 @@ bounds, element values, numpy RMS, baseline, and its CasADi expressions):
   ends of the front).
 
 The conventional suspension is the same problem in the single variable log10 c of the
-damper (:func:`pareto_problem` with ``network=None``; default range 10 .. 1e5 N s/m).
+damper (:func:`pareto_problem` with ``network=None``; its range is the box's damper bound,
+by default 10 .. 1e5 N s/m).
 
 Nothing here knows about solvers: :mod:`studies.pareto` puts these behind the solver
 interface.
@@ -34,14 +35,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from formulations.model.quartercar import OUTPUTS, QuarterCar
-from formulations.model.road import Road
+from formulations.errors import InputError
+from formulations.model.netlist import Netlist
+from formulations.model.quartercar import OUTPUTS
+from formulations.operating_point import OperatingPoint
 from formulations.problems.table2 import CONSTRAINTS as TABLE2_CONSTRAINTS
-from formulations.problems.table2 import Table2
+from formulations.problems.table2 import Table2, table2_problem
 
 OBJECTIVES = ("BA", "DTL")
-#: damper range of the conventional front in N s/m (the box of log10 c)
-PASSIVE_RANGE_NS_PER_M = (10.0, 1e5)
 
 
 @dataclass(frozen=True)
@@ -125,13 +126,13 @@ class ParetoProblem:
     def epsilon(self, eps_BA: float) -> "Scalarised":
         """min DTL s.t. BA <= eps_BA (m/s^2), SWS <= SWS_pas."""
         if not (math.isfinite(eps_BA) and eps_BA > 0):
-            raise ValueError(f"the BA bound must be positive and finite, got {eps_BA}")
+            raise InputError(f"the BA bound must be positive and finite, got {eps_BA}")
         return Scalarised(self, "DTL", float(eps_BA))
 
     def anchor(self, objective: str) -> "Scalarised":
         """min one objective ("BA" or "DTL") s.t. SWS <= SWS_pas."""
         if objective not in OBJECTIVES:
-            raise ValueError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+            raise InputError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
         return Scalarised(self, objective, None)
 
 
@@ -169,28 +170,13 @@ class Scalarised:
         return x, r[self.objective], cs.vertcat(*g)
 
 
-def pareto_problem(network: str | None, speed_m_s: float = 20.0, noise_intensity: float | None = None,
-                   baseline_damping: float | None = None, passive_range=PASSIVE_RANGE_NS_PER_M,
-                   **table2_kwargs) -> ParetoProblem:
-    """The problem for a preset name, a netlist text, or ``None`` (the damper c of Z0).
+def pareto_problem(network, point: OperatingPoint | None = None) -> ParetoProblem:
+    """The problem for a preset name, a netlist (or its text), or ``None`` (the damper c of Z0).
 
-    Raises ValueError with one line on a bad speed, range or network.
+    The damper's range is the ``damping_Ns_per_m`` bound of the operating point's box.
     """
-    if not (math.isfinite(speed_m_s) and speed_m_s > 0):
-        raise ValueError(f"speed must be positive and finite, got {speed_m_s}")
-    road = Road(speed_m_s=speed_m_s) if noise_intensity is None else Road(speed_m_s=speed_m_s,
-                                                                           noise_intensity=noise_intensity)
-    kwargs = dict(table2_kwargs, road=road)
-    if baseline_damping is not None:
-        kwargs["baseline_damping_Ns_per_m"] = float(baseline_damping)
-    if network is None:
-        lo, hi = (float(v) for v in passive_range)
-        if not (0 < lo < hi and math.isfinite(hi)):
-            raise ValueError(f"damper range must be 0 < low < high, got {passive_range}")
-        return ParetoProblem(Table2(QuarterCar(None), lower_si=lo, upper_si={"c": hi}, **kwargs), "Z0")
-    from formulations.paper.presets import resolve
-
-    return ParetoProblem(Table2(QuarterCar(resolve(network)), **kwargs), network)
+    label = "Z0" if network is None else (network.text() if isinstance(network, Netlist) else network)
+    return ParetoProblem(table2_problem(network, point), label)
 
 
 def damper_paths(netlist) -> list[tuple[str, ...]]:

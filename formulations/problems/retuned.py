@@ -25,29 +25,19 @@ import math
 import numpy as np
 from scipy import optimize
 
-from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from formulations.model.quartercar import QuarterCar
-from formulations.model.road import Road
-from formulations.problems.table2 import CONSTRAINTS, Table2
-from formulations.model.vehicle import Vehicle
+from formulations.operating_point import OperatingPoint
+from formulations.problems.table2 import CONSTRAINTS, Table2, table2_problem
 
-#: Search interval of the damping, N s/m (the Table 1 optimum is near 1.2e3).
-DAMPING_BOUNDS_NS_PER_M = (10.0, 1e5)
-#: Points of the log10 grid over :data:`DAMPING_BOUNDS_NS_PER_M`.
+#: Points of the log10 grid over the damper range of the box (``ElementBox.damping_Ns_per_m``).
 GRID_POINTS = 241
 #: Bisection steps of a feasibility boundary (one grid cell is 0.017 decades: 60 steps
 #: leave ~1e-20 decades, i.e. the last double bit).
 BISECTION_STEPS = 60
 
 
-def _problem(road: Road, vehicle: Vehicle, baseline_damping: float) -> Table2:
-    return Table2(QuarterCar(None), road=road, vehicle=vehicle, baseline_damping_Ns_per_m=float(baseline_damping))
-
-
-def damper_point(c: float, road: Road = Road(), vehicle: Vehicle = Vehicle(),
-                 baseline_damping: float = DEFAULT_BASELINE_DAMPING_NS_PER_M) -> dict:
+def damper_point(c: float, point: OperatingPoint | None = None) -> dict:
     """RMS, J, constraint values and feasibility of the damper ``c`` in the Table 2 problem."""
-    return _Evaluator(_problem(road, vehicle, baseline_damping))(math.log10(c))
+    return _Evaluator(table2_problem(None, point))(math.log10(c))
 
 
 class _Evaluator:
@@ -87,19 +77,17 @@ def _boundary(ev: _Evaluator, x_in: float, x_out: float) -> float:
     return x_in
 
 
-def best_damper(road: Road = Road(), vehicle: Vehicle = Vehicle(),
-                baseline_damping: float = DEFAULT_BASELINE_DAMPING_NS_PER_M,
-                bounds=DAMPING_BOUNDS_NS_PER_M, grid_points: int = GRID_POINTS) -> dict:
+def best_damper(point: OperatingPoint | None = None, grid_points: int = GRID_POINTS) -> dict:
     """Z0*, the damper that minimises DTL/DTL_pas subject to BA, SWS (and DTL) <= Z0's.
 
     Parameters
     ----------
-    road, vehicle
-        Speed, noise intensity and quarter car (the damper does not see the motor constant).
-    baseline_damping
-        c_pas of the baseline Z0 that defines BA_pas, SWS_pas, DTL_pas.
-    bounds, grid_points
-        Search interval (N s/m) and size of the log10 grid.
+    point
+        Operating point: vehicle, road, the baseline damper c_pas that defines BA_pas, SWS_pas
+        and DTL_pas, and the damper range searched (its box's ``damping_Ns_per_m``); the damper
+        does not see the motor constant. Default :meth:`OperatingPoint.at`.
+    grid_points
+        Size of the log10 grid.
 
     Returns
     -------
@@ -114,7 +102,10 @@ def best_damper(road: Road = Road(), vehicle: Vehicle = Vehicle(),
     >>> z["feasible"] and z["J"] < 1.0
     True
     """
-    problem = _problem(road, vehicle, baseline_damping)
+    problem = table2_problem(None, point)
+    point, vehicle = problem.point, problem.vehicle
+    baseline_damping = point.baseline_damping_Ns_per_m
+    bounds = point.box.bounds("c")
     ev = _Evaluator(problem)
     lo, hi = (math.log10(b) for b in bounds)
     grid = np.linspace(lo, hi, int(grid_points))
@@ -147,10 +138,11 @@ def best_damper(road: Road = Road(), vehicle: Vehicle = Vehicle(),
         "active": [k for k, v in zip(CONSTRAINTS, best["g"]) if abs(v) <= 1e-9],
         "damping_ratio": best["damping_Ns_per_m"] / (2 * math.sqrt(vehicle.spring_N_per_m * vehicle.sprung_mass_kg)),
         "n_evals": ev.n_evals,
-        "provenance": {"network": "Z0*", "speed_m_s": road.speed_m_s, "noise_intensity": road.noise_intensity,
+        "provenance": {"network": "Z0*", "speed_m_s": point.speed_m_s, "noise_intensity": point.noise_intensity,
                        "baseline_damping_Ns_per_m": float(baseline_damping), "bounds_Ns_per_m": list(bounds),
+                       "operating_point": point.to_dict(),
                        "grid_points": int(grid_points), "method": "log grid + bounded scalar + boundary bisection"},
     }
 
 
-__all__ = ["best_damper", "damper_point", "DAMPING_BOUNDS_NS_PER_M", "GRID_POINTS"]
+__all__ = ["best_damper", "damper_point", "GRID_POINTS"]

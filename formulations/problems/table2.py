@@ -6,9 +6,9 @@ permutation. With RMS values r and baseline r_pas:
 
     min J = DTL / DTL_pas   s.t.  BA/BA_pas - 1 <= 0,  SWS/SWS_pas - 1 <= 0,  DTL/DTL_pas - 1 <= 0,
 
-over the box [1e-9, 0.8] H, [1e-9, 0.8] F, [1e-9, 1000] ohm (the paper's open bound
-0 < x replaced by 1e-9). A point where the loop is not stable is undefined: it
-has no RMS, so it is infeasible, never good.
+over the element box of the operating point (by default the paper's [1e-9, 0.8] H,
+[1e-9, 0.8] F, [1e-9, 1000] ohm, its open bound 0 < x replaced by 1e-9). A point where
+the loop is not stable is undefined: it has no RMS, so it is infeasible, never good.
 """
 from __future__ import annotations
 
@@ -17,14 +17,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from formulations.h2.lyapunov import NotStable, evaluate
+from formulations.errors import NotStable
+from formulations.h2.lyapunov import evaluate
+from formulations.model.netlist import Netlist
 from formulations.model.quartercar import OUTPUTS, QuarterCar
 from formulations.model.road import Road
 from formulations.model.vehicle import Vehicle
+from formulations.operating_point import OperatingPoint
+from formulations.paper.presets import resolve
 
-LOWER_SI = 1e-9
-UPPER_SI = {"L": 0.8, "C": 0.8, "R": 1000.0}
 CONSTRAINTS = ("BA", "SWS", "DTL")
 
 
@@ -34,18 +35,25 @@ class Table2:
 
     Examples
     --------
-    >>> from formulations.model.netlist import Netlist
     >>> p = Table2(QuarterCar(Netlist.parse("a-b:R")))
     >>> p.upper_log10.tolist()
     [3.0]
     """
 
     model: QuarterCar
-    road: Road = field(default_factory=Road)
-    vehicle: Vehicle = field(default_factory=Vehicle)
-    baseline_damping_Ns_per_m: float = DEFAULT_BASELINE_DAMPING_NS_PER_M
-    upper_si: dict = field(default_factory=lambda: dict(UPPER_SI))
-    lower_si: float = LOWER_SI
+    point: OperatingPoint = field(default_factory=OperatingPoint)
+
+    @property
+    def road(self) -> Road:
+        return self.point.road
+
+    @property
+    def vehicle(self) -> Vehicle:
+        return self.point.vehicle
+
+    @property
+    def baseline_damping_Ns_per_m(self) -> float:
+        return self.point.baseline_damping_Ns_per_m
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -53,12 +61,11 @@ class Table2:
 
     @property
     def lower_log10(self) -> np.ndarray:
-        return np.full(len(self.names), math.log10(self.lower_si))
+        return np.array([math.log10(self.point.box.bounds(n)[0]) for n in self.names])
 
     @property
     def upper_log10(self) -> np.ndarray:
-        return np.array([math.log10(self.upper_si[n[0]]) for n in self.names])
-
+        return np.array([math.log10(self.point.box.bounds(n)[1]) for n in self.names])
     def baseline(self) -> dict:
         """RMS of the conventional suspension Z0 at this speed and noise intensity."""
         return _baseline(self.baseline_damping_Ns_per_m, self.road, self.vehicle)
@@ -92,6 +99,21 @@ class Table2:
         ratios = [r[i] / base[k] for i, k in enumerate(OUTPUTS)]
         g = cs.vertcat(*[ratios[OUTPUTS.index(k)] - 1.0 for k in CONSTRAINTS])
         return x, ratios[OUTPUTS.index("DTL")], g
+
+
+def table2_problem(network: "str | Netlist | None", point: OperatingPoint | None = None) -> Table2:
+    """The Table 2 problem of a preset name, a netlist (or its text), or ``None`` for the damper c of Z0.
+
+    Examples
+    --------
+    >>> table2_problem("Z7").names
+    ('C1', 'R', 'L1', 'C2', 'L2')
+    >>> table2_problem(None).upper_log10.tolist()
+    [5.0]
+    """
+    if network is not None and not isinstance(network, Netlist):
+        network = resolve(network)
+    return Table2(QuarterCar(network), point if point is not None else OperatingPoint())
 
 
 _BASELINE_CACHE: dict = {}

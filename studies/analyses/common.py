@@ -18,7 +18,8 @@ from formulations.h2.lyapunov import NotStable, evaluate
 from formulations.paper.presets import resolve
 from formulations.model.quartercar import OUTPUTS, QuarterCar
 from formulations.problems.retuned import best_damper
-from formulations.model.road import DEFAULT_NOISE_INTENSITY, Road
+from formulations.defaults import DEFAULT_NOISE_INTENSITY
+from formulations.model.road import Road
 from formulations.model.vehicle import Vehicle
 
 from ..runs import record

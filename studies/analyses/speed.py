@@ -7,7 +7,7 @@ from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
 from formulations.paper.presets import resolve
 from formulations.model.quartercar import OUTPUTS, QuarterCar
 from formulations.problems.retuned import best_damper
-from formulations.model.road import DEFAULT_NOISE_INTENSITY
+from formulations.defaults import DEFAULT_NOISE_INTENSITY
 from formulations.model.vehicle import Vehicle
 from solvers.result import jsonable
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
 from formulations.model.quartercar import OUTPUTS
-from formulations.model.road import DEFAULT_NOISE_INTENSITY
+from formulations.defaults import DEFAULT_NOISE_INTENSITY
 from formulations.analysis.simulate import simulate_many
 from formulations.model.vehicle import Vehicle
 from solvers.result import jsonable

@@ -5,7 +5,7 @@ import json
 import time
 from pathlib import Path
 
-from studies.cli import UsageError, emit
+from studies.options import UsageError, emit
 from studies.options import add_road_args
 
 

@@ -31,7 +31,7 @@ import warnings
 
 import numpy as np
 
-from studies.cli import UsageError, emit
+from studies.options import UsageError, emit
 
 DEFAULT_NETLIST = "a-c:C1 a-d:R c-b:L1 d-b:C2 c-d:L2"
 #: an interior point for netlists without preset values, by element kind (SI)

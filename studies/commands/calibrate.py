@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from formulations.paper.calibration import calibrate
 from formulations.model.quartercar import OUTPUTS
-from studies.cli import emit
+from studies.options import emit
 from studies.options import positive_float
 
 

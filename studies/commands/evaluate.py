@@ -4,7 +4,7 @@ from __future__ import annotations
 from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
 from formulations.h2.lyapunov import NotStable, evaluate
 from formulations.model.quartercar import QuarterCar
-from studies.cli import UsageError, emit
+from studies.options import UsageError, emit
 from studies.options import add_road_args, add_suspension_args, parse_values, positive_float, road_from
 
 

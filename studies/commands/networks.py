@@ -1,7 +1,7 @@
 """``hmdv networks``: the preset bridge networks Z1-Z9 and where the paper's print differs."""
 from __future__ import annotations
 
-from studies.cli import emit
+from studies.options import emit
 
 
 def register(sub):

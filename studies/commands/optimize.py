@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import json
 
-from studies.cli import UsageError, emit
+from studies.options import UsageError, emit
 from studies.options import add_road_args
 
 OPTIMIZE_KEYS = ("network", "solver", "seed", "values", "rms", "baseline_rms", "J", "feasible",

@@ -5,7 +5,7 @@ import hashlib
 import math
 
 from solvers.result import jsonable
-from studies.cli import emit
+from studies.options import emit
 from studies.options import add_road_args
 
 

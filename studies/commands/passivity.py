@@ -8,7 +8,7 @@ from __future__ import annotations
 import json
 import time
 
-from studies.cli import UsageError, emit
+from studies.options import UsageError, emit
 
 
 def register(sub):

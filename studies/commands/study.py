@@ -1,7 +1,7 @@
 """``hmdv study``: the main job, writing ``results/report.md``."""
 from __future__ import annotations
 
-from studies.cli import emit
+from studies.options import emit
 
 
 def register(sub):

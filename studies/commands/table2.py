@@ -1,7 +1,7 @@
 """``hmdv table2``: the paper's Tables 2 and 3 beside ours."""
 from __future__ import annotations
 
-from studies.cli import UsageError, emit
+from studies.options import UsageError, emit
 from studies.options import add_road_args
 
 

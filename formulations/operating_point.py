@@ -1,0 +1,179 @@
+"""The operating point: everything besides the network that an RMS value depends on.
+
+An :class:`OperatingPoint` is built once (from CLI options, a notebook or a stored
+record), passed whole, and recorded with every result. Its :meth:`OperatingPoint.at`
+is the one place where an unset option (``None``) becomes a default, from
+:mod:`formulations.defaults`.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field, replace
+
+from formulations.defaults import (DAMPER_RANGE_NS_PER_M, DEFAULT_BASELINE_DAMPING_NS_PER_M,
+                                   DEFAULT_NOISE_INTENSITY, DEFAULT_SPEED_M_S, PAPER_BOX, WIDE_BOX)
+from formulations.errors import InputError
+from formulations.model.road import Road
+from formulations.model.vehicle import Vehicle
+
+#: unit of each element kind (``c`` is the conventional damper)
+UNITS = {"L": "H", "C": "F", "R": "ohm", "c": "N s/m"}
+
+
+def _positive(name: str, value) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} is not a number: {value!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise InputError(f"{name} must be positive and finite, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class ElementBox:
+    """Lower and upper bound of every element kind, SI (H, F, ohm; N s/m for the damper ``c``).
+
+    Examples
+    --------
+    >>> box = ElementBox.named("paper")
+    >>> box.bounds("L1")
+    (1e-09, 0.8)
+    >>> ElementBox.named("wide").bounds("R")
+    (1e-12, 1000000.0)
+    """
+
+    inductance_H: tuple[float, float] = PAPER_BOX["L"]
+    capacitance_F: tuple[float, float] = PAPER_BOX["C"]
+    resistance_ohm: tuple[float, float] = PAPER_BOX["R"]
+    damping_Ns_per_m: tuple[float, float] = DAMPER_RANGE_NS_PER_M
+    name: str = "paper"
+
+    def __post_init__(self):
+        for kind, (lo, hi) in self._by_kind().items():
+            lo, hi = _positive(f"lower bound of {kind}", lo), _positive(f"upper bound of {kind}", hi)
+            if not lo < hi:
+                raise InputError(f"the {kind} bounds must satisfy lower < upper, got {lo:g} >= {hi:g}")
+
+    def _by_kind(self) -> dict:
+        return {"L": self.inductance_H, "C": self.capacitance_F, "R": self.resistance_ohm,
+                "c": self.damping_Ns_per_m}
+
+    @classmethod
+    def named(cls, name: str) -> "ElementBox":
+        """``"paper"`` (Eq. 17) or ``"wide"`` ([1e-12, 1e3] H and F, [1e-12, 1e6] ohm)."""
+        tables = {"paper": PAPER_BOX, "wide": WIDE_BOX}
+        if name not in tables:
+            raise InputError(f"unknown box {name!r}; known: {', '.join(tables)} (or explicit bounds)")
+        t = tables[name]
+        return cls(tuple(t["L"]), tuple(t["C"]), tuple(t["R"]), name=name)
+
+    def bounds(self, element: str) -> tuple[float, float]:
+        """(lower, upper) of an element, by the first letter of its name (``c`` is the damper)."""
+        try:
+            lo, hi = self._by_kind()[element[0]]
+        except (KeyError, IndexError):
+            raise InputError(f"no bound for element {element!r}: names start with R, L, C (or are c)") from None
+        return float(lo), float(hi)
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "inductance_H": list(self.inductance_H),
+                "capacitance_F": list(self.capacitance_F), "resistance_ohm": list(self.resistance_ohm),
+                "damping_Ns_per_m": list(self.damping_Ns_per_m)}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "ElementBox":
+        return cls(*(tuple(d[k]) for k in ("inductance_H", "capacitance_F", "resistance_ohm",
+                                            "damping_Ns_per_m")), name=d.get("name", "custom"))
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """Vehicle, road (speed, noise intensity), baseline damper and element box.
+
+    Frozen and hashable: it is a cache key and the identity of a stored run.
+
+    Examples
+    --------
+    >>> op = OperatingPoint.at()
+    >>> op.speed_m_s, op.noise_intensity, op.baseline_damping_Ns_per_m
+    (20.0, 0.4764, 860.6)
+    >>> OperatingPoint.at(speed_m_s=10).road.speed_m_s
+    10.0
+    >>> OperatingPoint.from_dict(op.to_dict()) == op
+    True
+    """
+
+    vehicle: Vehicle = field(default_factory=Vehicle)
+    road: Road = field(default_factory=Road)
+    baseline_damping_Ns_per_m: float = DEFAULT_BASELINE_DAMPING_NS_PER_M
+    box: ElementBox = field(default_factory=ElementBox)
+
+    def __post_init__(self):
+        object.__setattr__(self, "baseline_damping_Ns_per_m",
+                           _positive("baseline damping", self.baseline_damping_Ns_per_m))
+
+    @classmethod
+    def at(cls, speed_m_s=None, noise_intensity=None, baseline_damping_Ns_per_m=None, box=None,
+           motor_constant=None, vehicle: Vehicle | None = None) -> "OperatingPoint":
+        """The operating point with every ``None`` taken from :mod:`formulations.defaults`.
+
+        ``box`` is an :class:`ElementBox` or a box name (``"paper"``, ``"wide"``);
+        ``motor_constant`` (k_t k_e) overrides the vehicle's.
+        """
+        vehicle = vehicle if vehicle is not None else Vehicle()
+        if motor_constant is not None:
+            vehicle = vehicle.with_motor_constant(_positive("motor constant", motor_constant))
+        road = Road(speed_m_s=float(DEFAULT_SPEED_M_S if speed_m_s is None else speed_m_s),
+                    noise_intensity=float(DEFAULT_NOISE_INTENSITY if noise_intensity is None else noise_intensity))
+        if box is None or isinstance(box, str):
+            box = ElementBox.named(box or "paper")
+        c = DEFAULT_BASELINE_DAMPING_NS_PER_M if baseline_damping_Ns_per_m is None else baseline_damping_Ns_per_m
+        return cls(vehicle, road, c, box)
+
+    @property
+    def speed_m_s(self) -> float:
+        return self.road.speed_m_s
+
+    @property
+    def noise_intensity(self) -> float:
+        return self.road.noise_intensity
+
+    @property
+    def motor_constant(self) -> float:
+        """k_t k_e in N/A * V s/m."""
+        return self.vehicle.motor_constant
+
+    def replace(self, **changes) -> "OperatingPoint":
+        """A copy with ``speed_m_s``, ``noise_intensity``, ``baseline_damping_Ns_per_m``, ``box``,
+        ``motor_constant``, ``vehicle`` or ``road`` changed."""
+        road_changes = {k: float(changes.pop(k)) for k in ("speed_m_s", "noise_intensity") if k in changes}
+        vehicle = changes.pop("vehicle", self.vehicle)
+        if "motor_constant" in changes:
+            vehicle = vehicle.with_motor_constant(_positive("motor constant", changes.pop("motor_constant")))
+        road = replace(changes.pop("road", self.road), **road_changes)
+        if isinstance(changes.get("box"), str):
+            changes["box"] = ElementBox.named(changes["box"])
+        return replace(self, vehicle=vehicle, road=road, **changes)
+
+    def to_dict(self) -> dict:
+        """The fields a result records (JSON-able)."""
+        return {"speed_m_s": self.speed_m_s, "noise_intensity": self.noise_intensity,
+                "baseline_damping_Ns_per_m": self.baseline_damping_Ns_per_m,
+                "motor_constant": self.motor_constant, "box": self.box.to_dict(),
+                "vehicle": dict(self.vehicle.__dict__), "road": dict(self.road.__dict__)}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "OperatingPoint":
+        vehicle = Vehicle(**d["vehicle"]) if "vehicle" in d else Vehicle()
+        road = Road(**d["road"]) if "road" in d else Road(speed_m_s=d["speed_m_s"], noise_intensity=d["noise_intensity"])
+        box = ElementBox.from_dict(d["box"]) if "box" in d else ElementBox()
+        return cls(vehicle, road, d["baseline_damping_Ns_per_m"], box)
+
+    def key(self) -> str:
+        """A canonical text of :meth:`to_dict`, for run stores and caches."""
+        return json.dumps(self.to_dict(), sort_keys=True)
+
+
+__all__ = ["ElementBox", "OperatingPoint", "UNITS"]
