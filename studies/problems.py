@@ -1,11 +1,8 @@
 """The Table 2 problem of :mod:`formulations.problems.table2`, behind the solvers' problem interface."""
 from __future__ import annotations
 
-import numpy as np
-
-from formulations.model.quartercar import QuarterCar
-from formulations.model.road import Road
-from formulations.problems.table2 import CONSTRAINTS, Table2
+from formulations.operating_point import OperatingPoint
+from formulations.problems import table2 as t2
 from solvers.problem import BaseProblem, Evaluation
 
 
@@ -17,11 +14,15 @@ class SuspensionProblem(BaseProblem):
     ``casadi_nlp()``; by default the Table 2 problem itself.
     """
 
-    def __init__(self, label: str, table2: Table2, spec=None, name: str | None = None):
+    def __init__(self, label: str, table2: t2.Table2, spec=None, name: str | None = None):
         self.spec = spec if spec is not None else table2
         super().__init__(name or f"table2:{label}", table2.lower_log10, table2.upper_log10,
-                         len(getattr(self.spec, "constraint_names", CONSTRAINTS)))
+                         len(getattr(self.spec, "constraint_names", t2.CONSTRAINTS)))
         self.label, self.table2 = label, table2
+
+    @property
+    def point(self) -> OperatingPoint:
+        return self.table2.point
 
     def _evaluate(self, x):
         rms = self.table2.rms(x)
@@ -34,28 +35,21 @@ class SuspensionProblem(BaseProblem):
         return self.spec.casadi_nlp()
 
     def provenance(self) -> dict:
-        t = self.table2
+        """Network, netlist and the operating point (flat fields kept beside the whole point)."""
+        t, op = self.table2, self.table2.point
         return {"network": self.label,
                 "netlist": None if t.model.network is None else t.model.network.text(),
-                "speed_m_s": t.road.speed_m_s, "noise_intensity": t.road.noise_intensity,
-                "baseline_damping_Ns_per_m": t.baseline_damping_Ns_per_m,
-                "motor_constant": t.vehicle.motor_constant}
+                "speed_m_s": op.speed_m_s, "noise_intensity": op.noise_intensity,
+                "baseline_damping_Ns_per_m": op.baseline_damping_Ns_per_m,
+                "motor_constant": op.motor_constant, "operating_point": op.to_dict()}
 
 
-def table2_problem(network: str, speed_m_s: float = 20.0, noise_intensity: float | None = None,
-                   baseline_damping: float | None = None, vehicle=None, upper_si=None) -> SuspensionProblem:
-    """The Table 2 problem for a preset name or a netlist text."""
-    from formulations.paper.presets import resolve
+def table2_problem(network: str | None, point: OperatingPoint | None = None) -> SuspensionProblem:
+    """The Table 2 problem of a preset name, a netlist text or ``None`` (the damper of Z0).
 
-    kwargs = {"road": Road(speed_m_s=speed_m_s, **({"noise_intensity": noise_intensity} if noise_intensity else {}))}
-    if baseline_damping:
-        kwargs["baseline_damping_Ns_per_m"] = baseline_damping
-    if vehicle is not None:
-        kwargs["vehicle"] = vehicle
-    if upper_si is not None:
-        kwargs["upper_si"] = upper_si
-    return SuspensionProblem(network, Table2(QuarterCar(resolve(network)), **kwargs))
-
-
-def values_of(problem: SuspensionProblem, x) -> dict:
-    return problem.table2.values(np.asarray(x, dtype=float))
+    Examples
+    --------
+    >>> table2_problem("Z7").point.speed_m_s
+    20.0
+    """
+    return SuspensionProblem("Z0" if network is None else network, t2.table2_problem(network, point))

@@ -1,6 +1,7 @@
 """One optimisation run on the Table 2 problem, recorded with everything that produced it."""
 from __future__ import annotations
 
+from formulations.operating_point import OperatingPoint
 from solvers import get_solver
 from solvers.problem import Evaluation
 from solvers.result import jsonable
@@ -8,10 +9,10 @@ from solvers.result import jsonable
 from .problems import table2_problem
 
 
-def run(network: str, solver: str, seed: int = 0, budget: int | None = None, speed_m_s: float = 20.0,
-        noise_intensity: float | None = None, baseline_damping: float | None = None, **options) -> dict:
-    """Solve the Table 2 problem for ``network`` and return a JSON-able record."""
-    problem = table2_problem(network, speed_m_s, noise_intensity, baseline_damping)
+def run(network: str, solver: str, seed: int = 0, budget: int | None = None,
+        point: OperatingPoint | None = None, **options) -> dict:
+    """Solve the Table 2 problem for ``network`` at ``point`` and return a JSON-able record."""
+    problem = table2_problem(network, point)
     solve = get_solver(solver)
     result = solve(problem, budget=budget, seed=seed, **options)
     return record(problem, result)
