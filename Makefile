@@ -3,7 +3,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: study test clean
+.PHONY: study test test-fast clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -16,6 +16,10 @@ study: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
+
+# the quick subset while editing: no slow and no Dask tests
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -m "not slow and not dask"
 
 clean:
 	rm -rf $(VENV) results .pytest_cache

@@ -61,7 +61,7 @@ import numpy as np
 
 from formulations.h2 import lyapunov as h2
 from formulations.h2.lyapunov import RMS, NotStable, in_trusted_band
-from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.model.quartercar import OUTPUTS, QuarterCar, make_quarter_car
 from formulations.model.road import Road
 from formulations.model.vehicle import Vehicle
 
@@ -273,8 +273,6 @@ def _key(model: QuarterCar):
 
 @lru_cache(maxsize=64)
 def _graph_cached(key, vehicle: Vehicle, road: Road) -> _Graph:
-    from formulations.model.quartercar import make_quarter_car
-
     return _Graph(make_quarter_car(key), vehicle, road)
 
 
@@ -325,8 +323,6 @@ def stability_indicator_expression(model: QuarterCar, p_sym, vehicle: Vehicle = 
 
 @lru_cache(maxsize=64)
 def _functions(key, vehicle: Vehicle, road: Road) -> dict:
-    from formulations.model.quartercar import make_quarter_car
-
     model = make_quarter_car(key)
     p = ca.MX.sym("p", len(model.parameter_names))
     rms = rms_expression(model, p, vehicle, road)

@@ -8,7 +8,7 @@ import numpy as np
 from scipy import linalg
 
 from formulations.errors import NotStable
-from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.model.quartercar import QuarterCar
 from formulations.model.road import Road
 from formulations.model.vehicle import Vehicle
 
@@ -123,4 +123,4 @@ def evaluate(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehi
     return rms_from_state_space(A, B, C, road.noise_intensity)
 
 
-__all__ = ["RMS", "NotStable", "evaluate", "gramian", "is_stable", "output_variances", "in_trusted_band", "OUTPUTS"]
+__all__ = ["RMS", "NotStable", "evaluate", "gramian", "is_stable", "output_variances", "in_trusted_band"]

@@ -22,7 +22,7 @@ from functools import cached_property
 import numpy as np
 
 from formulations.model.circuit import NUMPY, Branch, Circuit
-from formulations.model.netlist import Netlist, NetlistError
+from formulations.model.netlist import Netlist
 from formulations.model.vehicle import Vehicle
 
 OUTPUTS = ("BA", "SWS", "DTL")
@@ -74,7 +74,7 @@ class QuarterCar:
     def conserved(self) -> np.ndarray:
         return self.circuit.conserved()
 
-    def branch_values(self, vehicle: Vehicle, params: dict, ops=NUMPY) -> dict:
+    def branch_values(self, vehicle: Vehicle, params: dict) -> dict:
         """Analog branch values (capacitance, resistance, inductance) of the loop."""
         kk = vehicle.motor_constant
         out = {
@@ -98,7 +98,7 @@ class QuarterCar:
         :data:`DEFLATION_RATE`; they are uncontrollable, so the outputs are unchanged.
         """
         circ = self.circuit
-        E, A0, B0 = circ.assemble(self.branch_values(vehicle, params, ops), ops)
+        E, A0, B0 = circ.assemble(self.branch_values(vehicle, params), ops)
         n = circ.n_cap_states + len(circ.link_idx["L"])
         root_d = ops.sqrt(ops.diag_of(E))
         scale = ops.outer(root_d, root_d)
@@ -134,4 +134,4 @@ def make_quarter_car(network: "Netlist | str | None") -> QuarterCar:
     return QuarterCar(network)
 
 
-__all__ = ["QuarterCar", "OUTPUTS", "make_quarter_car", "NetlistError"]
+__all__ = ["QuarterCar", "OUTPUTS", "make_quarter_car"]

@@ -90,6 +90,7 @@ class Table2:
         """(x, J, g) as CasADi expressions in the log10 variables, for NLP solvers."""
         import casadi as cs
 
+        # CasADi loads on first use: numpy-only users of Table2 do not pay its import
         from formulations.h2.graph import rms_expression
 
         x = cs.MX.sym("x", len(self.names))
