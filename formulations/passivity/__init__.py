@@ -5,28 +5,30 @@ Modules, one concept each:
 * :mod:`.polynomials` exact polynomial helpers (Routh, Sturm, even part, scaling)
 * :mod:`.rational`    exact Y (QQ coefficients), cancellation, pole split
 * :mod:`.realisation` minimal, balanced, frequency- and gain-scaled state space
+* :mod:`.codes`       reason codes: each method's defects, the combined verdict's reason
 * :mod:`.kyp`         positive-real lemma LMI, cvxpy + Clarabel
 * :mod:`.algebraic`   exact even-polynomial / Sturm / Routh test
 * :mod:`.sweep`       dense frequency sweep of Re Y(jw)
 * :mod:`.verdict`     the combined verdict (all three must agree)
 * :mod:`.paper_check` the paper's networks and printed admittances at Table 2
 
+Every check returns a typed result (:class:`Verdict`, :class:`PaperReport`);
+``to_dict()`` gives its JSON form.
+
 Examples
 --------
 >>> from formulations.passivity import check_coefficients
->>> check_coefficients([1, 1], [1, 2])["positive_real"]
+>>> check_coefficients([1, 1], [1, 2]).positive_real
 True
 """
+from .algebraic import AlgebraicResult
+from .codes import Defect, Finding, Reason
+from .kyp import KypResult
+from .paper_check import PaperReport, PaperRow, paper_report
 from .rational import Admittance
-from .verdict import check_admittance, check_coefficients, check_netlist, verdict_for_values
+from .sweep import SweepResult
+from .verdict import AdmittanceCoefficients, Verdict, check_admittance, check_coefficients, check_netlist
 
-
-def paper_report() -> dict:
-    """See :func:`.paper_check.paper_report` (imported lazily: it needs formulations.paper.presets)."""
-    from .paper_check import paper_report as report
-
-    return report()
-
-
-__all__ = ["Admittance", "check_admittance", "check_coefficients", "check_netlist", "paper_report",
-           "verdict_for_values"]
+__all__ = ["Admittance", "AdmittanceCoefficients", "AlgebraicResult", "Defect", "Finding", "KypResult",
+           "PaperReport", "PaperRow", "Reason", "SweepResult", "Verdict", "check_admittance",
+           "check_coefficients", "check_netlist", "paper_report"]

@@ -19,33 +19,88 @@ so Y - delta is positive real for some delta > 0 (a lossless LC function is not)
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import sympy as sp
 
+from .codes import Defect, Finding, reason_text
 from .polynomials import QQ, S, even_part_in_x, is_hurwitz, mirror, roots_in_open_interval, scale_variable
 from .rational import Admittance
 
 
-def test(y: Admittance) -> dict:
-    """Exact verdict with the evidence; keys ``ok``, ``strict``, ``min_even_poly``, ``at_omega``, ``reason``."""
+@dataclass(frozen=True)
+class AlgebraicResult:
+    """The exact verdict with its evidence.
+
+    Attributes
+    ----------
+    findings : tuple of Finding
+        Why Y is not positive real (empty: it is).
+    strict : bool
+        Input-strictly passive: inf Re Y(jw) > 0 over w in [0, inf].
+    min_even_poly : float or None
+        min Re Y(jw) in S; None when Re Y is unbounded below.
+    at_omega : float or None
+        Where the minimum is, rad/s; None means w -> inf.
+    even_poly : tuple of float
+        E(x) = Re[N(jw) D(-jw)], x = w^2, highest power first.
+    """
+
+    findings: tuple[Finding, ...]
+    strict: bool
+    min_even_poly: float | None
+    at_omega: float | None
+    even_poly: tuple[float, ...]
+
+    @property
+    def ok(self) -> bool:
+        return not self.findings
+
+    @property
+    def codes(self) -> tuple[Defect, ...]:
+        return tuple(f.code for f in self.findings)
+
+    @property
+    def lossless(self) -> bool:
+        """Re Y(jw) = 0 for every w (a pure LC function)."""
+        return not any(self.even_poly)
+
+    @property
+    def reason(self) -> str:
+        if self.findings:
+            return reason_text(self.findings)
+        return "strictly positive real" if self.strict else "positive real, not strictly"
+
+    def to_dict(self) -> dict:
+        return {"ok": self.ok, "strict": self.strict, "min_even_poly": self.min_even_poly,
+                "at_omega": self.at_omega, "even_poly": list(self.even_poly), "reason": self.reason,
+                "defects": [c.value for c in self.codes]}
+
+
+def test(y: Admittance) -> AlgebraicResult:
+    """Exact verdict for ``y`` with the evidence."""
     sp_ = y.split
     failures = []
     if sp_.improper_degree > 1:
-        failures.append(f"polynomial part of degree {sp_.improper_degree} (at most b*s allowed)")
+        failures.append(Finding(Defect.POLYNOMIAL_PART,
+                                f"polynomial part of degree {sp_.improper_degree} (at most b*s allowed)"))
     elif sp_.b < 0:
-        failures.append(f"pole at infinity with negative residue b = {float(sp_.b):.3g}")
+        failures.append(Finding(Defect.NEGATIVE_RESIDUE_AT_INFINITY,
+                                f"pole at infinity with negative residue b = {float(sp_.b):.3g}"))
     if sp_.repeated:
-        failures.append("repeated pole on the imaginary axis")
+        failures.append(Finding(Defect.REPEATED_AXIS_POLE, "repeated pole on the imaginary axis"))
     if not is_hurwitz(sp_.off_axis_den):
-        failures.append("pole in the open right half-plane")
+        failures.append(Finding(Defect.RHP_POLE, "pole in the open right half-plane"))
     if sp_.has_lossless and not _is_reactance(sp_.lossless_num, sp_.lossless_den):
-        failures.append("imaginary-axis pole with a residue that is not real and positive")
+        failures.append(Finding(Defect.AXIS_RESIDUE,
+                                "imaginary-axis pole with a residue that is not real and positive"))
 
     e = even_part_in_x(y.num * mirror(y.den))
     q = even_part_in_x(y.den * mirror(y.den))
     nonneg = _nonnegative(e)
     if not nonneg:
-        failures.append("Re Y(jw) < 0 for some w (the even polynomial E(x) is negative somewhere on x > 0)")
+        failures.append(Finding(Defect.NEGATIVE_REAL_PART, "Re Y(jw) < 0 for some w (the even polynomial E(x) "
+                                                           "is negative somewhere on x > 0)"))
     # Re Y = E/Q with Q = |D(jw)|^2; both vanish at imaginary-axis poles, so cancel first
     if e.is_zero:
         ec, qc = e, sp.Poly(1, S, domain=QQ)
@@ -56,15 +111,9 @@ def test(y: Admittance) -> dict:
     if nonneg and minimum is not None and minimum < 0:
         minimum = 0.0  # rounding at a double root of E: the exact test proved E >= 0
     strict = not failures and _strictly_positive(ec, qc)
-    return {
-        "ok": not failures,
-        "strict": bool(strict),
-        "min_even_poly": minimum,
-        "at_omega": None if at_x is None else math.sqrt(float(at_x)),
-        "even_poly": [float(c) for c in e.all_coeffs()],
-        "reason": "; ".join(failures) if failures else ("strictly positive real" if strict else
-                                                        "positive real, not strictly"),
-    }
+    return AlgebraicResult(findings=tuple(failures), strict=bool(strict), min_even_poly=minimum,
+                           at_omega=None if at_x is None else math.sqrt(float(at_x)),
+                           even_poly=tuple(float(c) for c in e.all_coeffs()))
 
 
 def _is_reactance(n1: sp.Poly, g: sp.Poly) -> bool:

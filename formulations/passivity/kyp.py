@@ -28,9 +28,11 @@ is definite, so a tiny value flags a degenerate solve).
 from __future__ import annotations
 
 import warnings
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .codes import Defect, Finding, reason_text
 from .realisation import Realisation
 from .rational import Split
 
@@ -46,56 +48,154 @@ RESIDUAL_TOL = 1e-7
 NU_FLOOR = 2.0
 #: a residue's imaginary part must be below this fraction of its modulus
 IMAG_TOL = 1e-8
+#: statuses of a solve that may count (``no states``: the remainder is a constant)
+SOLVED = ("no states", "optimal")
 
 
-def test(split: Split, real: Realisation | None) -> dict:
-    """KYP verdict; keys ``status``, ``feasible``, ``margin``, ``p_min``, ``reason`` and more.
+@dataclass(frozen=True)
+class RealisationFacts:
+    """What the KYP test reports about the realisation it solved on (see :mod:`.realisation`)."""
+
+    order: int
+    clusters: int
+    frequency_scale: float
+    gain_scale: float
+    balanced: bool
+    truncated_states: int
+    truncation_bound: float
+    residues: tuple[tuple[float, float, float], ...]  # (w, Re r, Im r) of each imaginary-axis pole
+
+    @classmethod
+    def of(cls, real: Realisation) -> "RealisationFacts":
+        return cls(order=real.order, clusters=len(real.blocks), frequency_scale=real.w_ref, gain_scale=real.gain,
+                   balanced=real.balanced, truncated_states=real.truncated,
+                   truncation_bound=real.truncation_bound,
+                   residues=tuple((w, r.real, r.imag) for w, r in real.residues))
+
+    def to_dict(self) -> dict:
+        return {"order": self.order, "clusters": self.clusters, "frequency_scale": self.frequency_scale,
+                "gain_scale": self.gain_scale, "balanced": self.balanced,
+                "truncated_states": self.truncated_states, "truncation_bound": self.truncation_bound,
+                "residues": [list(r) for r in self.residues]}
+
+
+@dataclass(frozen=True)
+class KypResult:
+    """The KYP verdict with its evidence.
+
+    Attributes
+    ----------
+    status : str
+        Clarabel's status, ``"no states"`` (constant remainder) or ``"not attempted"``.
+    margin : float or None
+        nu*, min over w of Re R(jw)/gain (dimensionless); None when not solved.
+    p_min, residual : float or None
+        lambda_min/lambda_max of P, and the largest eigenvalue of the LMI at P.
+    b : float
+        Residue of the pole at infinity.
+    findings : tuple of Finding
+        Why the test says no (empty: feasible).
+    realisation : RealisationFacts or None
+        None when no realisation was built.
+    attempts : tuple of str or None
+        Status of each Clarabel attempt; None when no LMI was solved.
+    """
+
+    status: str
+    margin: float | None
+    p_min: float | None
+    residual: float | None
+    b: float
+    findings: tuple[Finding, ...] = ()
+    realisation: RealisationFacts | None = None
+    attempts: tuple[str, ...] | None = None
+
+    @property
+    def feasible(self) -> bool:
+        return not self.findings
+
+    @property
+    def codes(self) -> tuple[Defect, ...]:
+        return tuple(f.code for f in self.findings)
+
+    @property
+    def reason(self) -> str:
+        return reason_text(self.findings) if self.findings else "LMI feasible"
+
+    @property
+    def gain_scale(self) -> float | None:
+        return None if self.realisation is None else self.realisation.gain_scale
+
+    def to_dict(self) -> dict:
+        if self.realisation is None:
+            out = {"status": self.status, "feasible": self.feasible, "margin": self.margin, "p_min": self.p_min,
+                   "residual": self.residual, "order": None, "b": self.b, "reason": self.reason}
+        else:
+            out = {**self.realisation.to_dict(), "b": self.b}
+            if self.attempts is not None:
+                out["attempts"] = list(self.attempts)
+            out.update(status=self.status, feasible=self.feasible, margin=self.margin, p_min=self.p_min,
+                       residual=self.residual, reason=self.reason)
+        out["defects"] = [c.value for c in self.codes]
+        return out
+
+
+@dataclass(frozen=True)
+class LmiSolution:
+    """One solve of the margin LMI (:func:`solve_lmi`)."""
+
+    status: str
+    margin: float | None
+    p_min: float
+    residual: float
+    attempts: tuple[str, ...] = ()
+
+
+def test(split: Split, real: Realisation | None) -> KypResult:
+    """KYP verdict for the remainder realisation ``real`` of ``split``.
 
     ``real`` is None when no realisation was built (structurally not PR, or mpmath failed).
     """
-    problems = []
+    findings = []
     if split.improper_degree > 1:
-        problems.append(f"polynomial part of degree {split.improper_degree}")
+        findings.append(Finding(Defect.POLYNOMIAL_PART, f"polynomial part of degree {split.improper_degree}"))
     elif split.b < 0:
-        problems.append("pole at infinity with negative residue")
+        findings.append(Finding(Defect.NEGATIVE_RESIDUE_AT_INFINITY, "pole at infinity with negative residue"))
     if split.repeated:
-        problems.append("repeated pole on the imaginary axis")
+        findings.append(Finding(Defect.REPEATED_AXIS_POLE, "repeated pole on the imaginary axis"))
     if real is None:
-        problems = problems or ["no realisation could be built"]
-        return {"status": "not attempted", "feasible": False, "margin": None,
-                "p_min": None, "residual": None, "order": None, "b": float(split.b),
-                "reason": "; ".join(problems)}
+        findings = findings or [Finding(Defect.NO_REALISATION, "no realisation could be built")]
+        return KypResult(status="not attempted", margin=None, p_min=None, residual=None, b=float(split.b),
+                         findings=tuple(findings))
     if real.unstable:
         p = max(real.unstable, key=lambda z: z.real)
-        problems.append(f"pole in the closed right half-plane at s = {p:.4g} (remainder realisation)")
+        findings.append(Finding(Defect.RHP_POLE,
+                                f"pole in the closed right half-plane at s = {p:.4g} (remainder realisation)"))
     for omega, r in real.residues:
         if not (r.real > 0 and abs(r.imag) <= IMAG_TOL * abs(r)):
-            problems.append(f"residue {r:.3g} at the imaginary-axis pole w = {omega:.4g} rad/s")
-    out = {"order": real.order, "clusters": len(real.blocks), "frequency_scale": real.w_ref,
-           "gain_scale": real.gain, "balanced": real.balanced, "truncated_states": real.truncated,
-           "truncation_bound": real.truncation_bound,
-           "residues": [[w, r.real, r.imag] for w, r in real.residues], "b": float(split.b)}
+            findings.append(Finding(Defect.AXIS_RESIDUE,
+                                    f"residue {r:.3g} at the imaginary-axis pole w = {omega:.4g} rad/s"))
     if real.order == 0:
-        nu, p_min, status, residual = real.D, 1.0, "no states", 0.0
+        solved = LmiSolution(status="no states", margin=real.D, p_min=1.0, residual=0.0)
+        attempts = None
     else:
         solved = solve_lmi(real)
-        nu, p_min, status, residual = solved["margin"], solved["p_min"], solved["status"], solved["residual"]
-        out["attempts"] = solved["attempts"]
-    lmi_ok = status in ("no states", "optimal") and nu is not None and nu >= -MARGIN_TOL \
-        and p_min >= P_TOL and residual <= RESIDUAL_TOL
-    if not lmi_ok:
-        if status not in ("no states", "optimal"):
-            problems.append(f"solver status {status}")
-        elif nu is not None and nu < -MARGIN_TOL:
-            problems.append(f"LMI infeasible: margin {nu:.3g} < 0")
-        elif p_min < P_TOL:
-            problems.append(f"P is singular (lambda_min/lambda_max = {p_min:.2g})")
-        else:
-            problems.append(f"LMI residual {residual:.2g} at the solution")
-    out.update(status=status, feasible=not problems, margin=None if nu is None else float(nu), p_min=p_min,
-               residual=residual,
-               reason="; ".join(problems) if problems else "LMI feasible")
-    return out
+        attempts = solved.attempts
+    nu, status = solved.margin, solved.status
+    if status in SOLVED and nu is not None and nu >= -MARGIN_TOL and solved.p_min >= P_TOL \
+            and solved.residual <= RESIDUAL_TOL:
+        pass  # a verified solution
+    elif status not in SOLVED:
+        findings.append(Finding(Defect.SOLVER_FAILED, f"solver status {status}"))
+    elif nu is not None and nu < -MARGIN_TOL:
+        findings.append(Finding(Defect.LMI_INFEASIBLE, f"LMI infeasible: margin {nu:.3g} < 0"))
+    elif solved.p_min < P_TOL:
+        findings.append(Finding(Defect.SINGULAR_P, f"P is singular (lambda_min/lambda_max = {solved.p_min:.2g})"))
+    else:
+        findings.append(Finding(Defect.LMI_RESIDUAL, f"LMI residual {solved.residual:.2g} at the solution"))
+    return KypResult(status=status, margin=None if nu is None else float(nu), p_min=solved.p_min,
+                     residual=solved.residual, b=float(split.b), findings=tuple(findings),
+                     realisation=RealisationFacts.of(real), attempts=attempts)
 
 
 #: Clarabel settings tried in turn until one gives a verified optimal solution. The
@@ -110,8 +210,8 @@ ATTEMPTS = (
 )
 
 
-def solve_lmi(real: Realisation) -> dict:
-    """Maximise the margin for a realisation; keys ``margin``, ``p_min``, ``status``, ``residual``, ``attempts``.
+def solve_lmi(real: Realisation) -> LmiSolution:
+    """Maximise the margin for a realisation, trying :data:`ATTEMPTS` in turn.
 
     With the block-diagonal A = diag(v_k A_k), B_k, C_k scaled by sqrt(v_k), the LMI
     is taken through the congruence T = diag(v^-1/2, 1) and P = F o Q with
@@ -131,16 +231,14 @@ def solve_lmi(real: Realisation) -> dict:
     statuses = []
     for options, p_max in ATTEMPTS:
         result = _solve_once(A, B, C, real.D, G, F, options, p_max)
-        statuses.append(result["status"])
-        result["attempts"] = statuses
-        if result["status"] == "infeasible" or (result["status"] == "optimal"
-                                                and result["residual"] <= RESIDUAL_TOL):
-            return result
-    return result
+        statuses.append(result.status)
+        if result.status == "infeasible" or (result.status == "optimal" and result.residual <= RESIDUAL_TOL):
+            break
+    return replace(result, attempts=tuple(statuses))
 
 
-def _solve_once(A, B, C, D, G, F, options, p_max) -> dict:
-    import cvxpy as cp
+def _solve_once(A, B, C, D, G, F, options, p_max) -> LmiSolution:
+    import cvxpy as cp  # heavy import, needed only when an LMI is solved
 
     n = A.shape[0]
     Q = cp.Variable((n, n), symmetric=True)
@@ -156,21 +254,19 @@ def _solve_once(A, B, C, D, G, F, options, p_max) -> dict:
     if p_max is not None:
         constraints.append((P + P.T) / 2 << p_max * np.eye(n))
     problem = cp.Problem(cp.Maximize(nu), constraints)
-    failed = {"margin": None, "p_min": 0.0, "residual": float("inf")}
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # "inaccurate" is reported through the status instead
             problem.solve(solver=cp.CLARABEL, **options)
     except cp.error.SolverError:
-        return {**failed, "status": "solver_error"}
+        return LmiSolution(status="solver_error", margin=None, p_min=0.0, residual=float("inf"))
     if Q.value is None or nu.value is None:
-        return {**failed, "status": problem.status}
+        return LmiSolution(status=problem.status, margin=None, p_min=0.0, residual=float("inf"))
     q = (Q.value + Q.value.T) / 2
     lam = np.linalg.eigvalsh(F * q)
     value = float(nu.value)
     off_v = (q * G.T) @ B - C.T
     m = np.block([[(A.T @ q) * G + (q @ A) * G.T - TAU * np.eye(n), off_v],
                   [off_v.T, np.array([[2 * min(value, 0.0) - 2 * D]])]])
-    return {"status": problem.status, "margin": value,
-            "p_min": float(lam[0] / lam[-1]) if lam[-1] > 0 else 0.0,
-            "residual": float(max(np.linalg.eigvalsh((m + m.T) / 2)[-1], 0.0))}
+    return LmiSolution(status=problem.status, margin=value, p_min=float(lam[0] / lam[-1]) if lam[-1] > 0 else 0.0,
+                       residual=float(max(np.linalg.eigvalsh((m + m.T) / 2)[-1], 0.0)))

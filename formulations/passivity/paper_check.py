@@ -8,19 +8,22 @@ admittance as printed (:data:`formulations.paper.data.PRINTED_COEFFICIENTS`, A..
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import sympy as sp
+
+from formulations.model.netlist import Netlist
+from formulations.paper import data as paper
+from formulations.paper.presets import PRESETS, SYMBOLS, printed, printed_disagreements
 
 from .polynomials import S, exact
 from .rational import Admittance
 from .sweep import PolynomialEvaluator
-from .verdict import check_admittance, check_netlist
+from .verdict import Verdict, check_admittance, check_netlist
 
 
 def printed_polys(name: str, values: dict) -> tuple[sp.Poly, sp.Poly]:
     """The printed numerator and denominator of ``name`` at ``values`` (SI), exactly."""
-    from formulations.paper import data as paper
-    from formulations.paper.presets import SYMBOLS, printed
-
     subs = {SYMBOLS[k]: exact(v) for k, v in values.items()}
     c = {k: sp.Rational(expr.subs(subs)) for k, expr in printed(name).items()}
     num = sum(c[k] * S ** paper.POWER[k] for k in "ABCDE")
@@ -28,28 +31,56 @@ def printed_polys(name: str, values: dict) -> tuple[sp.Poly, sp.Poly]:
     return sp.Poly(num, S, domain=sp.QQ), sp.Poly(den, S, domain=sp.QQ)
 
 
-def summary(verdict: dict) -> dict:
-    """The few numbers of a verdict worth a table column."""
-    alg, kyp = verdict["methods"]["algebraic"], verdict["methods"]["kyp"]
-    return {"positive_real": verdict["positive_real"], "strictly": verdict["strictly"],
-            "agree": verdict["agree"], "kyp_status": kyp["status"], "margin": kyp["margin"],
-            "min_re": alg["min_even_poly"], "at_omega": alg["at_omega"], "reason": verdict["reason"]}
+def summary(verdict: Verdict) -> dict:
+    """The few numbers of a verdict worth a table column (the report's JSON form of a verdict)."""
+    return {"positive_real": verdict.positive_real, "strictly": verdict.strictly, "agree": verdict.agree,
+            "kyp_status": verdict.kyp.status, "margin": verdict.kyp.margin,
+            "min_re": verdict.algebraic.min_even_poly, "at_omega": verdict.algebraic.at_omega,
+            "reason": verdict.reason, "reason_code": verdict.reason_code.value}
 
 
-def paper_report() -> dict:
-    """Verdicts for the nine networks and their printed admittances at Table 2.
+@dataclass(frozen=True)
+class PaperRow:
+    """One network of the paper at its Table 2 values: the network's and the printed admittance's verdicts.
 
-    Returns
-    -------
-    dict
-        ``rows`` (one per network: ``network``, ``netlist``, ``values``,
-        ``printed_disagreements``, ``printed_equals_network`` at these values,
-        ``network_verdict``, ``printed_verdict`` (:func:`summary` of each)) and
-        ``markdown``.
+    ``printed_disagreements`` is :func:`formulations.paper.presets.printed_disagreements` of the network;
+    ``printed_equals_network`` says whether the printed Y equals the network's at these values.
     """
-    from formulations.paper import data as paper
-    from formulations.paper.presets import PRESETS, printed_disagreements
 
+    network: str
+    netlist: str
+    values: dict
+    printed_disagreements: tuple[dict, ...]
+    printed_equals_network: bool
+    network_verdict: Verdict
+    printed_verdict: Verdict
+
+    def to_dict(self) -> dict:
+        return {"network": self.network, "netlist": self.netlist, "values": dict(self.values),
+                "printed_disagreements": list(self.printed_disagreements),
+                "printed_equals_network": self.printed_equals_network,
+                "network_verdict": summary(self.network_verdict), "printed_verdict": summary(self.printed_verdict)}
+
+
+@dataclass(frozen=True)
+class PaperReport:
+    """The rows of :func:`paper_report` and their markdown table."""
+
+    rows: tuple[PaperRow, ...]
+
+    @property
+    def markdown(self) -> str:
+        return markdown(self.rows)
+
+    def row(self, network: str) -> PaperRow:
+        return next(r for r in self.rows if r.network == network)
+
+    def to_dict(self) -> dict:
+        return {"rows": [r.to_dict() for r in self.rows], "markdown": self.markdown}
+
+
+def paper_report() -> PaperReport:
+    """Verdicts for the nine networks and their printed admittances at Table 2."""
     rows = []
     for name in paper.NETWORKS:
         values = paper.TABLE2_SI[name]
@@ -57,28 +88,23 @@ def paper_report() -> dict:
         num, den = printed_polys(name, values)
         y_printed = Admittance.from_polys(num, den)
         printed_v = check_admittance(y_printed, PolynomialEvaluator(num, den, y_printed.frequency_scale))
-        y_net = Admittance.from_netlist(_netlist(PRESETS[name]), values)
+        y_net = Admittance.from_netlist(Netlist.parse(PRESETS[name]), values)
         same = (y_net.num * y_printed.den - y_printed.num * y_net.den).is_zero
-        rows.append({"network": name, "netlist": PRESETS[name], "values": values,
-                     "printed_disagreements": printed_disagreements(name),
-                     "printed_equals_network": bool(same),
-                     "network_verdict": summary(network), "printed_verdict": summary(printed_v)})
-    return {"rows": rows, "markdown": markdown(rows)}
-
-
-def _netlist(text):
-    from formulations.model.netlist import Netlist
-
-    return Netlist.parse(text)
+        rows.append(PaperRow(network=name, netlist=PRESETS[name], values=values,
+                             printed_disagreements=tuple(printed_disagreements(name)),
+                             printed_equals_network=bool(same), network_verdict=network, printed_verdict=printed_v))
+    return PaperReport(tuple(rows))
 
 
 def markdown(rows) -> str:
-    def verdict(v):
-        word = ("yes, strictly" if v["strictly"] else "yes, not strictly") if v["positive_real"] else \
-            ("NO" if v["agree"] else "NO (methods disagree)")
-        margin = "n/a" if v["margin"] is None else f"{v['margin']:.3g}"
-        where = "inf" if v["at_omega"] is None else f"{v['at_omega']:.4g}"
-        low = "n/a" if v["min_re"] is None else f"{v['min_re']:.4g} at w = {where}"
+    """The markdown table of :class:`PaperRow` s, with a note on each printed admittance that is not PR."""
+    def verdict(v: Verdict):
+        word = ("yes, strictly" if v.strictly else "yes, not strictly") if v.positive_real else \
+            ("NO" if v.agree else "NO (methods disagree)")
+        alg = v.algebraic
+        margin = "n/a" if v.margin is None else f"{v.margin:.3g}"
+        where = "inf" if alg.at_omega is None else f"{alg.at_omega:.4g}"
+        low = "n/a" if alg.min_even_poly is None else f"{alg.min_even_poly:.4g} at w = {where}"
         return f"{word} | {margin} | {low}"
 
     lines = ["Verdicts at the paper's Table 2 values; margin: KYP margin relative to the peak |Y| of the "
@@ -87,15 +113,17 @@ def markdown(rows) -> str:
              "min Re Y | printed: PR | margin | min Re Y |",
              "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        wrong = ", ".join(d["coefficient"] for d in r["printed_disagreements"]) or "none"
-        lines.append(f"| {r['network']} | {wrong} | {'yes' if r['printed_equals_network'] else 'no'} | "
-                     f"{verdict(r['network_verdict'])} | {verdict(r['printed_verdict'])} |")
-    bad = [r for r in rows if not r["printed_verdict"]["positive_real"]]
-    for r in bad:
-        v = r["printed_verdict"]
-        where = "" if v["at_omega"] is None else f" at w = {v['at_omega']:.4g} rad/s"
-        low = "unbounded" if v["min_re"] is None else f"{v['min_re']:.4g} S"
+        wrong = ", ".join(d["coefficient"] for d in r.printed_disagreements) or "none"
+        lines.append(f"| {r.network} | {wrong} | {'yes' if r.printed_equals_network else 'no'} | "
+                     f"{verdict(r.network_verdict)} | {verdict(r.printed_verdict)} |")
+    for r in rows:
+        v = r.printed_verdict
+        if v.positive_real:
+            continue
+        alg = v.algebraic
+        where = "" if alg.at_omega is None else f" at w = {alg.at_omega:.4g} rad/s"
+        low = "unbounded" if alg.min_even_poly is None else f"{alg.min_even_poly:.4g} S"
         wrong = "; ".join(f"{d['coefficient']} printed {d['printed']}, derived {d['derived']}"
-                          for d in r["printed_disagreements"])
-        lines.append(f"\n* {r['network']} as printed ({wrong}): min Re Y = {low}{where}. {v['reason']}")
+                          for d in r.printed_disagreements)
+        lines.append(f"\n* {r.network} as printed ({wrong}): min Re Y = {low}{where}. {v.reason}")
     return "\n".join(lines)

@@ -12,6 +12,8 @@ import math
 import numpy as np
 import sympy as sp
 
+from formulations.errors import InputError
+
 S = sp.Symbol("s")
 QQ = sp.QQ
 
@@ -21,13 +23,13 @@ def exact(x) -> sp.Rational:
 
     Raises
     ------
-    ValueError
+    InputError
         One line naming the bad input, for text that is not a finite number.
     """
     if isinstance(x, sp.Rational):
         return x
     if isinstance(x, (bool, np.bool_)):
-        raise ValueError(f"not a number: {x!r}")
+        raise InputError(f"not a number: {x!r}")
     if isinstance(x, (int, np.integer)):
         return sp.Integer(int(x))
     text = x.strip() if isinstance(x, str) else None
@@ -35,14 +37,14 @@ def exact(x) -> sp.Rational:
         p, _, q = text.partition("/")
         p, q = exact(p), exact(q)
         if q == 0:
-            raise ValueError(f"division by zero in {x!r}")
+            raise InputError(f"division by zero in {x!r}")
         return p / q
     try:
         value = float(text if text is not None else x)
     except (TypeError, ValueError):
-        raise ValueError(f"not a number: {x!r}") from None
+        raise InputError(f"not a number: {x!r}") from None
     if not math.isfinite(value):
-        raise ValueError(f"not a finite number: {x!r}")
+        raise InputError(f"not a finite number: {x!r}")
     return sp.Rational(text if text is not None else repr(value))
 
 

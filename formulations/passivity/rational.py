@@ -12,6 +12,8 @@ from functools import cached_property
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 
+from formulations.errors import InputError
+
 from .polynomials import QQ, S, exact, mirror, poly, root_scale, roots_in_open_interval
 
 
@@ -25,9 +27,9 @@ class Admittance:
     @classmethod
     def from_polys(cls, num: sp.Poly, den: sp.Poly) -> "Admittance":
         if den.is_zero:
-            raise ValueError("the denominator is zero")
+            raise InputError("the denominator is zero")
         if num.is_zero:
-            raise ValueError("the numerator is zero (Y = 0 describes no network)")
+            raise InputError("the numerator is zero (Y = 0 describes no network)")
         g = sp.gcd(num, den)
         num, den = num.exquo(g), den.exquo(g)
         lc = den.LC()
@@ -38,12 +40,12 @@ class Admittance:
         """From coefficient lists (highest power first); rejects empty or all-zero lists."""
         for label, c in (("numerator", num), ("denominator", den)):
             if len(c) == 0:
-                raise ValueError(f"the {label} has no coefficients")
+                raise InputError(f"the {label} has no coefficients")
         n, d = poly(num), poly(den)
         if n.is_zero:
-            raise ValueError("all numerator coefficients are zero")
+            raise InputError("all numerator coefficients are zero")
         if d.is_zero:
-            raise ValueError("all denominator coefficients are zero")
+            raise InputError("all denominator coefficients are zero")
         return cls.from_polys(n, d)
 
     @classmethod

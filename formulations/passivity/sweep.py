@@ -16,10 +16,13 @@ N(p)/D'(p) (40 digits) of those on the axis, at s = 0 and at infinity.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import mpmath
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from .codes import Defect, Finding, reason_text
 from .polynomials import mp_roots, scale_variable, to_mpf
 from .rational import Admittance
 
@@ -30,6 +33,47 @@ TOL = 1e-9
 #: poles damped by as little as zeta ~ 1e-21 (not axis poles: the grid covers them)
 AXIS = 1e-30
 DPS = 40
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """The sweep's verdict with its evidence.
+
+    Attributes
+    ----------
+    findings : tuple of Finding
+        Negative real part on the grid and pole defects (empty: ok).
+    min_re, at_omega : float
+        Lowest Re Y(jw) on the grid (S) and where (rad/s).
+    min_rel, at_omega_rel : float
+        Lowest Re Y/|Y| and where (rad/s).
+    points : int
+        Grid points evaluated.
+    """
+
+    findings: tuple[Finding, ...]
+    min_re: float
+    at_omega: float
+    min_rel: float
+    at_omega_rel: float
+    points: int
+
+    @property
+    def ok(self) -> bool:
+        return not self.findings
+
+    @property
+    def codes(self) -> tuple[Defect, ...]:
+        return tuple(f.code for f in self.findings)
+
+    @property
+    def reason(self) -> str:
+        return reason_text(self.findings) if self.findings else "Re Y >= 0 on the grid, poles admissible"
+
+    def to_dict(self) -> dict:
+        return {"ok": self.ok, "reason": self.reason, "min_re": self.min_re, "at_omega": self.at_omega,
+                "min_rel": self.min_rel, "at_omega_rel": self.at_omega_rel, "points": self.points,
+                "defects": [c.value for c in self.codes]}
 
 
 class PolynomialEvaluator:
@@ -149,12 +193,10 @@ def numerical_roots(p, w0) -> list:
         return [mpmath.mpc(r) * w for r in roots] + [mpmath.mpc(0)] * zeros
 
 
-def sweep(evaluate, y: Admittance, points_per_decade: int = 40, polish: int = 6) -> dict:
+def sweep(evaluate, y: Admittance, points_per_decade: int = 40, polish: int = 6) -> SweepResult:
     """min Re Y(jw) over a dense grid plus the pole checks.
 
     ``evaluate`` is a :class:`PolynomialEvaluator` or :class:`NetlistEvaluator`.
-    Keys ``ok``, ``reason``, ``min_re`` (siemens), ``at_omega`` (rad/s),
-    ``min_rel`` (min Re Y/|Y|), ``at_omega_rel``, ``points``.
     """
     w0 = y.frequency_scale
     poles = numerical_roots(y.den, w0)
@@ -181,16 +223,9 @@ def sweep(evaluate, y: Admittance, points_per_decade: int = 40, polish: int = 6)
     i, j = int(np.argmin(values.real)), int(np.argmin(rel))
     problems = pole_problems(y, poles)
     if rel[j] < -TOL:
-        problems.insert(0, f"Re Y < 0 near w = {omega[j]:.4g} rad/s")
-    return {
-        "ok": not problems,
-        "reason": "; ".join(problems) if problems else "Re Y >= 0 on the grid, poles admissible",
-        "min_re": float(values.real[i]),
-        "at_omega": float(omega[i]),
-        "min_rel": float(rel[j]),
-        "at_omega_rel": float(omega[j]),
-        "points": int(omega.size),
-    }
+        problems.insert(0, Finding(Defect.NEGATIVE_REAL_PART, f"Re Y < 0 near w = {omega[j]:.4g} rad/s"))
+    return SweepResult(findings=tuple(problems), min_re=float(values.real[i]), at_omega=float(omega[i]),
+                       min_rel=float(rel[j]), at_omega_rel=float(omega[j]), points=int(omega.size))
 
 
 def _refine(evaluate, omega, values, limit: int = 3000, lowest: int = 5):
@@ -226,7 +261,7 @@ def _refine(evaluate, omega, values, limit: int = 3000, lowest: int = 5):
     return values
 
 
-def pole_problems(y: Admittance, poles) -> list[str]:
+def pole_problems(y: Admittance, poles) -> list[Finding]:
     """Right half-plane poles, and non-simple or non-positive residues on the axis.
 
     ``poles`` are the numerical roots of the denominator; residues are N(p)/D'(p)
@@ -236,27 +271,28 @@ def pole_problems(y: Admittance, poles) -> list[str]:
     out = []
     finite = [p for p in poles if p != 0]
     if any(p.real > AXIS * abs(p) for p in finite):
-        out.append("pole in the right half-plane (numerical roots)")
+        out.append(Finding(Defect.RHP_POLE, "pole in the right half-plane (numerical roots)"))
     n_zero = len(poles) - len(finite)
     if n_zero > 1:
-        out.append("repeated pole at s = 0")
+        out.append(Finding(Defect.REPEATED_AXIS_POLE, "repeated pole at s = 0"))
     elif n_zero == 1:
         k0 = _residue(y, mpmath.mpc(0))
         if not (k0.real > 0 and abs(k0.imag) <= 1e-6 * abs(k0)):
-            out.append(f"residue {k0:.3g} at s = 0")
+            out.append(Finding(Defect.AXIS_RESIDUE, f"residue {k0:.3g} at s = 0"))
     excess = y.num.degree() - y.den.degree()
     if excess > 1:
-        out.append(f"pole of order {excess} at infinity")
+        out.append(Finding(Defect.POLYNOMIAL_PART, f"pole of order {excess} at infinity"))
     elif excess == 1 and not y.num.LC() / y.den.LC() > 0:
-        out.append(f"residue {float(y.num.LC() / y.den.LC()):.3g} at infinity")
+        out.append(Finding(Defect.NEGATIVE_RESIDUE_AT_INFINITY,
+                           f"residue {float(y.num.LC() / y.den.LC()):.3g} at infinity"))
     axis = sorted((p for p in finite if abs(p.real) <= AXIS * abs(p) and p.imag > 0), key=lambda p: p.imag)
     for i, p in enumerate(axis):
         if i and abs(p - axis[i - 1]) <= 1e-6 * abs(p):
-            out.append(f"repeated pole at s = j{float(p.imag):.4g}")
+            out.append(Finding(Defect.REPEATED_AXIS_POLE, f"repeated pole at s = j{float(p.imag):.4g}"))
             continue
         r = _residue(y, p)
         if not (r.real > 0 and abs(r.imag) <= 1e-6 * abs(r)):
-            out.append(f"residue {r:.3g} at s = j{float(p.imag):.4g}")
+            out.append(Finding(Defect.AXIS_RESIDUE, f"residue {r:.3g} at s = j{float(p.imag):.4g}"))
     return out
 
 

@@ -5,20 +5,140 @@ frequency sweep all say yes; any disagreement is reported with each method's
 evidence. ``strictly`` (input-strict passivity: inf Re Y(jw) > 0 over
 w in [0, inf], i.e. Y - delta is PR for some delta > 0) comes from the exact test;
 a lossless LC network, or any Y whose real part tends to 0 somewhere, is
-"positive real, not strictly".
+"positive real, not strictly". Every decision reads the methods' typed fields and
+:class:`~.codes.Defect` codes; the messages are only for people.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
+
 import mpmath
 
+from formulations.model.netlist import Netlist
+from formulations.paper.presets import resolve
+
 from . import algebraic, kyp
+from .algebraic import AlgebraicResult
+from .codes import SOLVER_DEFECTS, Defect, Reason
+from .kyp import KypResult
 from .polynomials import poly
 from .rational import Admittance
 from .realisation import realise
-from .sweep import NetlistEvaluator, PolynomialEvaluator, sweep
+from .sweep import NetlistEvaluator, PolynomialEvaluator, SweepResult, sweep
+
+#: Re Y/|Y| of the sweep above this, with the exact test's only objection Re Y < 0, is what
+#: rounding the coefficients of a function whose Re Y touches 0 produces
+ROUNDING_REL = -1e-6
 
 
-def check_admittance(y: Admittance, evaluate=None) -> dict:
+@dataclass(frozen=True)
+class AdmittanceCoefficients:
+    """Float coefficients of the cancelled Y = num/den, highest power first, den monic."""
+
+    num: tuple[float, ...]
+    den: tuple[float, ...]
+
+    def to_dict(self) -> dict:
+        return {"num": list(self.num), "den": list(self.den)}
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The combined verdict of the three methods.
+
+    Attributes
+    ----------
+    kyp, algebraic, sweep : KypResult, AlgebraicResult, SweepResult
+        Each method's result with its evidence.
+    admittance : AdmittanceCoefficients
+        The cancelled Y.
+    network : str or None
+        The netlist text, for a verdict on a netlist.
+    """
+
+    kyp: KypResult
+    algebraic: AlgebraicResult
+    sweep: SweepResult
+    admittance: AdmittanceCoefficients
+    network: str | None = None
+
+    @property
+    def positive_real(self) -> bool:
+        """All three methods say yes."""
+        return self.kyp.feasible and self.algebraic.ok and self.sweep.ok
+
+    @property
+    def agree(self) -> bool:
+        return self.kyp.feasible == self.algebraic.ok == self.sweep.ok
+
+    @property
+    def strictly(self) -> bool:
+        """Input-strictly passive (from the exact test)."""
+        return self.positive_real and self.algebraic.strict
+
+    @property
+    def margin(self) -> float | None:
+        """The KYP margin: min Re Y of the remainder over its peak |Y| (see :mod:`.kyp`)."""
+        return self.kyp.margin
+
+    @property
+    def reason_code(self) -> Reason:
+        if self.positive_real:
+            return Reason.STRICTLY_POSITIVE_REAL if self.strictly else Reason.POSITIVE_REAL_NOT_STRICTLY
+        if self.agree:
+            return Reason.NOT_POSITIVE_REAL
+        if self._rounding_suspected():
+            return Reason.ROUNDING_SUSPECTED
+        if self.algebraic.ok and self.sweep.ok and set(self.kyp.codes) <= SOLVER_DEFECTS:
+            return Reason.KYP_SOLVER_FAILED
+        return Reason.METHODS_DISAGREE
+
+    def _rounding_suspected(self) -> bool:
+        """KYP says yes and the only objection of the exact test, and of the sweep if any, is a
+        negative real part no larger than rounding makes."""
+        only_re = (Defect.NEGATIVE_REAL_PART,)
+        sw = self.sweep
+        return self.kyp.feasible and self.algebraic.codes == only_re and sw.min_rel > ROUNDING_REL \
+            and (sw.ok or sw.codes == only_re)
+
+    @property
+    def reason(self) -> str:
+        """One line for people."""
+        code, k, alg, sw = self.reason_code, self.kyp, self.algebraic, self.sweep
+        if code is Reason.STRICTLY_POSITIVE_REAL:
+            where = " as w -> inf" if alg.at_omega is None else f" at w = {alg.at_omega:.4g} rad/s"
+            return (f"positive real, strictly: min Re Y = {alg.min_even_poly:.4g} S{where}; "
+                    f"all three methods agree (KYP margin {k.margin:.3g})")
+        if code is Reason.POSITIVE_REAL_NOT_STRICTLY:
+            limit = "w -> inf" if alg.at_omega is None else f"w = {alg.at_omega:.4g} rad/s"
+            return (f"positive real but not strictly: inf Re Y(jw) = 0 ({'lossless' if alg.lossless else limit}); "
+                    f"all three methods agree (KYP margin {k.margin:.2g})")
+        if code is Reason.NOT_POSITIVE_REAL:
+            return f"not positive real: {alg.reason}"
+        evidence = [
+            f"kyp {_yes(k.feasible)} ({k.reason}, status {k.status}, margin {_fmt(k.margin)})",
+            f"algebraic {_yes(alg.ok)} ({alg.reason}, min Re Y {_fmt(alg.min_even_poly)})",
+            f"sweep {_yes(sw.ok)} ({sw.reason}; min Re Y {sw.min_re:.3g} at "
+            f"w = {sw.at_omega:.4g}, min Re Y/|Y| {sw.min_rel:.3g})",
+        ]
+        text = "methods disagree, so not confirmed positive real: " + "; ".join(evidence)
+        if code is Reason.ROUNDING_SUSPECTED:
+            text += (f". A violation this small (Re Y/|Y| >= {sw.min_rel:.2g}) is what rounding the coefficients "
+                     "of a function whose Re Y touches 0 produces; the exact test judges the coefficients as given")
+        return text
+
+    def to_dict(self) -> dict:
+        out = {"positive_real": self.positive_real, "strictly": self.strictly, "agree": self.agree,
+               "margin": self.margin, "reason": self.reason, "reason_code": self.reason_code.value,
+               "methods": {"kyp": self.kyp.to_dict(), "algebraic": self.algebraic.to_dict(),
+                           "sweep": self.sweep.to_dict()},
+               "admittance": self.admittance.to_dict()}
+        if self.network is not None:
+            out["network"] = self.network
+        return out
+
+
+def check_admittance(y: Admittance, evaluate=None) -> Verdict:
     """Positive-real verdict for an exact admittance.
 
     Parameters
@@ -27,38 +147,14 @@ def check_admittance(y: Admittance, evaluate=None) -> dict:
         Exact Y = num/den (common factors already cancelled).
     evaluate : PolynomialEvaluator or NetlistEvaluator, optional
         Independent evaluation of Y(jw) for the sweep; default: the cancelled num/den.
-
-    Returns
-    -------
-    dict
-        ``positive_real`` (all three methods say yes), ``strictly`` (input-strictly
-        passive, from the exact test), ``agree``, ``margin`` (the KYP margin: min Re Y
-        of the remainder over its peak |Y|, see :mod:`.kyp`), ``reason`` (one line),
-        ``methods`` with ``kyp`` (``status``, ``feasible``, ``margin``, ``p_min``, ...),
-        ``algebraic`` (``ok``, ``strict``, ``min_even_poly`` = min Re Y in S,
-        ``at_omega``; None means w -> inf) and ``sweep`` (``ok``, ``min_re`` in S,
-        ``at_omega`` in rad/s, ...), and ``admittance`` (cancelled float coefficients,
-        highest power first, den monic).
     """
     if evaluate is None:
         evaluate = PolynomialEvaluator(y.num, y.den, y.frequency_scale)
     alg = algebraic.test(y)
     k = kyp.test(y.split, _realise(y.split))
     sw = sweep(evaluate, y)
-    votes = {"kyp": bool(k["feasible"]), "algebraic": bool(alg["ok"]), "sweep": bool(sw["ok"])}
-    positive_real = all(votes.values())
-    agree = len(set(votes.values())) == 1
-    strictly = positive_real and alg["strict"]
     num, den = y.coefficients()
-    return {
-        "positive_real": positive_real,
-        "strictly": bool(strictly),
-        "agree": agree,
-        "margin": k["margin"],
-        "reason": _reason(positive_real, strictly, agree, votes, k, alg, sw),
-        "methods": {"kyp": k, "algebraic": alg, "sweep": sw},
-        "admittance": {"num": num, "den": den},
-    }
+    return Verdict(kyp=k, algebraic=alg, sweep=sw, admittance=AdmittanceCoefficients(tuple(num), tuple(den)))
 
 
 def _realise(split):
@@ -71,7 +167,7 @@ def _realise(split):
         return None
 
 
-def check_coefficients(num, den) -> dict:
+def check_coefficients(num, den) -> Verdict:
     """Verdict for Y = num/den, coefficients from the highest power down (numbers or numeric text).
 
     The sweep evaluates the coefficients as given, before any cancellation.
@@ -80,40 +176,22 @@ def check_coefficients(num, den) -> dict:
     return check_admittance(y, PolynomialEvaluator(poly(num), poly(den), y.frequency_scale))
 
 
-def check_netlist(netlist, values) -> dict:
-    """Verdict for a netlist at SI element values; the sweep uses the numeric nodal analysis."""
-    netlist = _netlist(netlist)
+def check_netlist(netlist: Netlist | str, values: dict) -> Verdict:
+    """Verdict for a netlist (or a preset name, or netlist text) at SI element values.
+
+    The sweep uses the numeric nodal analysis; ``network`` of the verdict is the netlist text.
+    """
+    netlist = resolve(netlist) if isinstance(netlist, str) else netlist
     values = netlist.check_values(values)
     part = _connected_part(netlist)
     values_part = {k: values[k] for k in part.names}
     y = Admittance.from_netlist(part, values_part)
-    out = check_admittance(y, NetlistEvaluator(part, values_part))
-    out["network"] = netlist.text()
-    return out
+    return replace(check_admittance(y, NetlistEvaluator(part, values_part)), network=netlist.text())
 
 
-def verdict_for_values(netlist, values) -> dict:
-    """Verdict and KYP margin for ``hmdv table2``: :func:`check_netlist` (``netlist`` may be text or a preset name)."""
-    return check_netlist(netlist, values)
-
-
-def _netlist(netlist):
-    if not isinstance(netlist, str):
-        return netlist
-    try:
-        from formulations.paper.presets import resolve
-    except ImportError:
-        from formulations.model.netlist import Netlist
-
-        return Netlist.parse(netlist)
-    return resolve(netlist)
-
-
-def _connected_part(netlist):
+def _connected_part(netlist: Netlist) -> Netlist:
     """The elements reachable from the terminals: a floating sub-network carries no current
     but would make the nodal matrix singular."""
-    from formulations.model.netlist import Netlist
-
     reach, grown = {"a", "b"}, True
     while grown:
         grown = False
@@ -125,34 +203,8 @@ def _connected_part(netlist):
     return netlist if len(kept) == len(netlist.elements) else Netlist(kept)
 
 
-def _reason(positive_real, strictly, agree, votes, k, alg, sw) -> str:
-    if positive_real:
-        where = " as w -> inf" if alg["at_omega"] is None else f" at w = {alg['at_omega']:.4g} rad/s"
-        if strictly:
-            return (f"positive real, strictly: min Re Y = {alg['min_even_poly']:.4g} S{where}; "
-                    f"all three methods agree (KYP margin {k['margin']:.3g})")
-        limit = "w -> inf" if alg["at_omega"] is None else f"w = {alg['at_omega']:.4g} rad/s"
-        return (f"positive real but not strictly: inf Re Y(jw) = 0 ({'lossless' if _lossless(alg) else limit}); "
-                f"all three methods agree (KYP margin {k['margin']:.2g})")
-    if agree:
-        return f"not positive real: {alg['reason']}"
-    evidence = [
-        f"kyp {'yes' if votes['kyp'] else 'no'} ({k['reason']}, status {k['status']}, margin {_fmt(k['margin'])})",
-        f"algebraic {'yes' if votes['algebraic'] else 'no'} ({alg['reason']}, min Re Y {_fmt(alg['min_even_poly'])})",
-        f"sweep {'yes' if votes['sweep'] else 'no'} ({sw['reason']}; min Re Y {sw['min_re']:.3g} at "
-        f"w = {sw['at_omega']:.4g}, min Re Y/|Y| {sw['min_rel']:.3g})",
-    ]
-    text = "methods disagree, so not confirmed positive real: " + "; ".join(evidence)
-    only_re = not votes["algebraic"] and alg["reason"].startswith("Re Y(jw) < 0") and ";" not in alg["reason"]
-    if votes["kyp"] and only_re and sw["min_rel"] > -1e-6 and (sw["ok"] or sw["reason"].startswith("Re Y < 0")
-                                                               and ";" not in sw["reason"]):
-        text += (f". A violation this small (Re Y/|Y| >= {sw['min_rel']:.2g}) is what rounding the coefficients "
-                 "of a function whose Re Y touches 0 produces; the exact test judges the coefficients as given")
-    return text
-
-
-def _lossless(alg) -> bool:
-    return not any(alg["even_poly"])
+def _yes(vote: bool) -> str:
+    return "yes" if vote else "no"
 
 
 def _fmt(x) -> str:
