@@ -2,14 +2,19 @@
 functions that must be rejected, badly scaled coefficients, the CLI and speed."""
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
 import pytest
 import sympy as sp
 
+import studies.cli
+from formulations.errors import InputError
 from formulations.model.netlist import Netlist
-from formulations.passivity import check_coefficients, check_netlist, verdict_for_values
+from formulations.passivity import (AdmittanceCoefficients, AlgebraicResult, Defect, Finding, KypResult, Reason,
+                                    SweepResult, Verdict, check_coefficients, check_netlist, paper_report)
+from formulations.passivity import verdict as verdict_module
 from formulations.passivity.polynomials import S, even_part_in_x, exact, is_hurwitz, roots_in_open_interval
 from formulations.passivity.rational import Admittance
 from studies.cli import main
@@ -42,20 +47,20 @@ def _random_values(rng, net) -> dict:
 
 
 def _assert_pr(verdict):
-    m = verdict["methods"]
-    assert verdict["positive_real"], verdict["reason"]
-    assert verdict["agree"]
-    assert m["kyp"]["feasible"] and m["algebraic"]["ok"] and m["sweep"]["ok"]
-    assert m["kyp"]["status"] in ("optimal", "no states")
+    assert verdict.positive_real, verdict.reason
+    assert verdict.agree
+    assert verdict.kyp.feasible and verdict.algebraic.ok and verdict.sweep.ok
+    assert verdict.kyp.status in ("optimal", "no states")
+    assert verdict.reason_code in (Reason.STRICTLY_POSITIVE_REAL, Reason.POSITIVE_REAL_NOT_STRICTLY)
 
 
 def _assert_rejected(verdict, *, all_methods=True):
-    m = verdict["methods"]
-    assert not verdict["positive_real"], verdict["reason"]
-    assert not m["algebraic"]["ok"]
+    assert not verdict.positive_real, verdict.reason
+    assert not verdict.algebraic.ok
     if all_methods:  # each method finds the defect on its own
-        assert not m["kyp"]["feasible"] and not m["sweep"]["ok"], verdict["reason"]
-        assert verdict["agree"]
+        assert not verdict.kyp.feasible and not verdict.sweep.ok, verdict.reason
+        assert verdict.agree
+        assert verdict.reason_code is Reason.NOT_POSITIVE_REAL
 
 
 def _coefficients(net: Netlist, values: dict, flip=()):
@@ -108,7 +113,8 @@ def test_exact_nodal_analysis_matches_symbolic_and_numeric():
 def test_common_factor_is_cancelled_exactly():
     # (s + 1)(s + 2) / ((s + 1)(s + 3)) = (s + 2)/(s + 3)
     v = check_coefficients([1, 3, 2], [1, 4, 3])
-    assert v["admittance"] == {"num": [1.0, 2.0], "den": [1.0, 3.0]}
+    assert v.admittance == AdmittanceCoefficients(num=(1.0, 2.0), den=(1.0, 3.0))
+    assert v.to_dict()["admittance"] == {"num": [1.0, 2.0], "den": [1.0, 3.0]}
     _assert_pr(v)
 
 
@@ -158,37 +164,47 @@ def test_badly_scaled_float_coefficients(values):
     # Rounded to doubles, a network whose Re Y touches 0 may become very slightly
     # non-PR: the exact test then says no, and the evidence shows how slightly
     v = check_coefficients(text(num), text(den))
-    assert v["positive_real"] or (v["methods"]["kyp"]["feasible"] and v["methods"]["sweep"]["min_rel"] > -1e-6
-                                  and "rounding" in v["reason"])
+    assert v.positive_real or (v.kyp.feasible and v.sweep.min_rel > -1e-6 and "rounding" in v.reason
+                               and v.reason_code is Reason.ROUNDING_SUSPECTED)
 
 
 def test_lossless_lc_is_positive_real_but_not_strictly():
     v = check_netlist(Netlist.parse("a-b:L1 a-c:C1 c-b:L2"), {"L1": 0.1, "C1": 0.01, "L2": 0.3})
     _assert_pr(v)
-    assert not v["strictly"] and "not strictly" in v["reason"]
-    assert v["methods"]["algebraic"]["min_even_poly"] == 0.0
+    assert not v.strictly and "not strictly" in v.reason
+    assert v.algebraic.min_even_poly == 0.0
+    assert v.reason_code is Reason.POSITIVE_REAL_NOT_STRICTLY and "lossless" in v.reason
     # Foster form s/(s^2+1) + 1/s given as coefficients: (2 s^2 + 1) / (s^3 + s)
     v = check_coefficients([2, 0, 1], [1, 0, 1, 0])
     _assert_pr(v)
-    assert not v["strictly"]
+    assert not v.strictly
 
 
 def test_strict_margin_matches_minimum_real_part():
     # Y = (s + 2)/(s + 1): Re Y(jw) = (2 + w^2)/(1 + w^2), min 1 at w -> inf, peak |Y| = 2
     v = check_coefficients([1, 2], [1, 1])
     _assert_pr(v)
-    assert v["strictly"]
-    assert v["methods"]["algebraic"]["min_even_poly"] == pytest.approx(1.0)
-    assert v["methods"]["kyp"]["margin"] * v["methods"]["kyp"]["gain_scale"] == pytest.approx(1.0, rel=1e-5)
-    assert v["methods"]["sweep"]["min_re"] == pytest.approx(1.0, rel=1e-5)
+    assert v.strictly and v.reason_code is Reason.STRICTLY_POSITIVE_REAL
+    assert v.algebraic.min_even_poly == pytest.approx(1.0)
+    assert v.kyp.margin * v.kyp.gain_scale == pytest.approx(1.0, rel=1e-5)
+    assert v.sweep.min_re == pytest.approx(1.0, rel=1e-5)
 
 
-def test_verdict_for_values_accepts_preset_names_and_text():
+def test_check_netlist_accepts_preset_names_and_text():
     values = {"C1": 0.1931, "C2": 0.6447, "R": 615.0, "L1": 1e-3, "L2": 1e-3}
-    by_name, by_text = verdict_for_values("Z7", values), verdict_for_values(Z7, values)
-    assert by_name["positive_real"] and by_text["positive_real"]
-    assert by_name["margin"] == pytest.approx(by_text["margin"], abs=1e-7)
-    json.dumps(by_name)  # plain JSON types only
+    by_name, by_text = check_netlist("Z7", values), check_netlist(Z7, values)
+    assert by_name.positive_real and by_text.positive_real
+    assert by_name.margin == pytest.approx(by_text.margin, abs=1e-7)
+    assert by_name.network == by_text.network == Z7
+    json.dumps(by_name.to_dict(), allow_nan=False)  # plain JSON types only
+
+
+def test_check_netlist_bad_values_are_input_errors():
+    values = {"C1": 0.1931, "C2": 0.6447, "R": 615.0, "L1": 1e-3}
+    with pytest.raises(InputError, match="L2"):
+        check_netlist(Z7, values)
+    with pytest.raises(InputError, match="X9"):
+        check_netlist(Z7, {**values, "L2": 1e-3, "X9": 1.0})
 
 
 def test_floating_subnetwork_is_ignored():
@@ -203,8 +219,9 @@ def test_rhp_pole():
     # Y = 2 + 1/(s - 1): Re Y(jw) = 2 - 1/(1 + w^2) >= 1 everywhere, yet the pole s = 1 is in the RHP
     v = check_coefficients([2, -1], [1, -1])
     _assert_rejected(v, all_methods=False)
-    assert not v["methods"]["kyp"]["feasible"] and not v["methods"]["sweep"]["ok"]
-    assert "right half-plane" in v["methods"]["algebraic"]["reason"]
+    assert not v.kyp.feasible and not v.sweep.ok
+    assert "right half-plane" in v.algebraic.reason
+    assert v.algebraic.codes == (Defect.RHP_POLE,) and Defect.RHP_POLE in v.sweep.codes
 
 
 def test_rhp_zero():
@@ -223,7 +240,8 @@ def test_imaginary_axis_poles_with_negative_residue():
     # 1 - 2s/(s^2 + 1): Re Y(jw) = 1, but residue -1 at s = +-j
     v = check_coefficients([1, -2, 1], [1, 0, 1])
     _assert_rejected(v)
-    assert "residue" in v["methods"]["algebraic"]["reason"]
+    assert "residue" in v.algebraic.reason
+    assert v.algebraic.codes == (Defect.AXIS_RESIDUE,)
     _assert_rejected(check_coefficients([1, -1], [1, 0]))  # 1 - 1/s
     _assert_rejected(check_coefficients([-1e-3, 1], [1]))  # 1 - 1e-3 s: pole at infinity
     _assert_rejected(check_coefficients([1], [1, 0, 0]))  # double pole at s = 0
@@ -237,26 +255,116 @@ def test_positive_real_except_in_a_narrow_band(w0, gain):
     den = [1, 2 * z * w0, w0**2]
     v = check_coefficients([repr(c) for c in num], [repr(c) for c in den])
     _assert_rejected(v)
-    assert v["methods"]["algebraic"]["min_even_poly"] == pytest.approx(-1e-3 * gain, rel=1e-3)
-    assert v["methods"]["algebraic"]["at_omega"] == pytest.approx(w0, rel=1e-4)
-    assert v["methods"]["sweep"]["at_omega"] == pytest.approx(w0, rel=1e-4)
+    assert v.algebraic.min_even_poly == pytest.approx(-1e-3 * gain, rel=1e-3)
+    assert v.algebraic.at_omega == pytest.approx(w0, rel=1e-4)
+    assert v.sweep.at_omega == pytest.approx(w0, rel=1e-4)
 
 
 def test_disagreement_is_reported_with_each_methods_evidence(monkeypatch):
-    from formulations.passivity import sweep
-
-    real_sweep = sweep.sweep
+    real_sweep = verdict_module.sweep
 
     def broken(evaluate, y, **kw):
         out = real_sweep(evaluate, y, **kw)
-        out.update(ok=False, reason="forced failure")
-        return out
+        return dataclasses.replace(out, findings=(Finding(Defect.RHP_POLE, "forced failure"),))
 
-    monkeypatch.setattr("formulations.passivity.verdict.sweep", broken)
+    monkeypatch.setattr(verdict_module, "sweep", broken)
     v = check_coefficients([1, 2], [1, 1])
-    assert not v["positive_real"] and not v["agree"]
-    assert v["reason"].startswith("methods disagree")
-    assert "kyp yes" in v["reason"] and "algebraic yes" in v["reason"] and "sweep no" in v["reason"]
+    assert not v.positive_real and not v.agree
+    assert v.reason.startswith("methods disagree")
+    assert "kyp yes" in v.reason and "algebraic yes" in v.reason and "sweep no" in v.reason
+    assert "forced failure" in v.reason and v.reason_code is Reason.METHODS_DISAGREE
+
+
+# -- the combined decision reads codes, never messages ------------------------------------------
+
+def _kyp(*findings, margin=0.5, status="optimal"):
+    return KypResult(status=status, margin=margin, p_min=1.0, residual=0.0, b=0.0, findings=findings)
+
+
+def _alg(*findings, strict=True):
+    return AlgebraicResult(findings=findings, strict=strict, min_even_poly=1.0, at_omega=None, even_poly=(1.0, 2.0))
+
+
+def _sweep(*findings, min_rel=0.5):
+    return SweepResult(findings=findings, min_re=1.0, at_omega=2.0, min_rel=min_rel, at_omega_rel=3.0, points=10)
+
+
+def _verdict(k, a, s):
+    return Verdict(kyp=k, algebraic=a, sweep=s, admittance=AdmittanceCoefficients((1.0, 2.0), (1.0, 1.0)))
+
+
+# every message below says something else than its code: a decision by message text would go wrong
+MISLEADING = "Re Y(jw) < 0 for some w"
+
+
+@pytest.mark.parametrize("k, a, s, code", [
+    (_kyp(), _alg(), _sweep(), Reason.STRICTLY_POSITIVE_REAL),
+    (_kyp(), _alg(strict=False), _sweep(), Reason.POSITIVE_REAL_NOT_STRICTLY),
+    (_kyp(Finding(Defect.RHP_POLE, "LMI feasible")), _alg(Finding(Defect.RHP_POLE, "ok")),
+     _sweep(Finding(Defect.RHP_POLE, "fine")), Reason.NOT_POSITIVE_REAL),
+    (_kyp(), _alg(), _sweep(Finding(Defect.AXIS_RESIDUE, "positive real")), Reason.METHODS_DISAGREE),
+    (_kyp(), _alg(Finding(Defect.RHP_POLE, MISLEADING)), _sweep(min_rel=-1e-9), Reason.METHODS_DISAGREE),
+    (_kyp(), _alg(Finding(Defect.NEGATIVE_REAL_PART, "pole in the open right half-plane")), _sweep(min_rel=-1e-9),
+     Reason.ROUNDING_SUSPECTED),
+    (_kyp(), _alg(Finding(Defect.NEGATIVE_REAL_PART, "x")),
+     _sweep(Finding(Defect.NEGATIVE_REAL_PART, "y"), min_rel=-1e-9), Reason.ROUNDING_SUSPECTED),
+    (_kyp(), _alg(Finding(Defect.NEGATIVE_REAL_PART, "x")), _sweep(min_rel=-1e-3), Reason.METHODS_DISAGREE),
+    (_kyp(), _alg(Finding(Defect.NEGATIVE_REAL_PART, "x"), Finding(Defect.RHP_POLE, "y")), _sweep(min_rel=-1e-9),
+     Reason.METHODS_DISAGREE),
+    (_kyp(Finding(Defect.SOLVER_FAILED, MISLEADING), margin=None, status="solver_error"), _alg(), _sweep(),
+     Reason.KYP_SOLVER_FAILED),
+    (_kyp(Finding(Defect.LMI_RESIDUAL, "solver status infeasible")), _alg(), _sweep(), Reason.KYP_SOLVER_FAILED),
+    (_kyp(Finding(Defect.LMI_INFEASIBLE, "solver status error"), margin=-0.1), _alg(), _sweep(),
+     Reason.METHODS_DISAGREE),
+])
+def test_combined_verdict_reads_reason_codes(k, a, s, code):
+    v = _verdict(k, a, s)
+    assert v.reason_code is code
+    assert v.positive_real == (code in (Reason.STRICTLY_POSITIVE_REAL, Reason.POSITIVE_REAL_NOT_STRICTLY))
+    assert v.agree == (code in (Reason.STRICTLY_POSITIVE_REAL, Reason.POSITIVE_REAL_NOT_STRICTLY,
+                                Reason.NOT_POSITIVE_REAL))
+    assert v.to_dict()["reason_code"] == code.value
+    assert ("rounding" in v.reason) == (code is Reason.ROUNDING_SUSPECTED)
+
+
+def test_method_reason_is_its_messages():
+    k = _kyp(Finding(Defect.RHP_POLE, "first"), Finding(Defect.SOLVER_FAILED, "second"))
+    assert not k.feasible and k.reason == "first; second" and k.codes == (Defect.RHP_POLE, Defect.SOLVER_FAILED)
+    assert _kyp().reason == "LMI feasible"
+    assert _alg().reason == "strictly positive real" and _alg(strict=False).reason == "positive real, not strictly"
+    assert _sweep().reason == "Re Y >= 0 on the grid, poles admissible"
+
+
+# -- to_dict keeps the JSON of before (keys may only be added) -----------------------------------
+
+VERDICT_KEYS = {"positive_real", "strictly", "agree", "margin", "reason", "methods", "admittance"}
+KYP_KEYS = {"order", "clusters", "frequency_scale", "gain_scale", "balanced", "truncated_states",
+            "truncation_bound", "residues", "b", "status", "feasible", "margin", "p_min", "residual", "reason"}
+KYP_NOT_ATTEMPTED_KEYS = {"status", "feasible", "margin", "p_min", "residual", "order", "b", "reason"}
+ALGEBRAIC_KEYS = {"ok", "strict", "min_even_poly", "at_omega", "even_poly", "reason"}
+SWEEP_KEYS = {"ok", "reason", "min_re", "at_omega", "min_rel", "at_omega_rel", "points"}
+SUMMARY_KEYS = {"positive_real", "strictly", "agree", "kyp_status", "margin", "min_re", "at_omega", "reason"}
+ROW_KEYS = {"network", "netlist", "values", "printed_disagreements", "printed_equals_network", "network_verdict",
+            "printed_verdict"}
+
+
+def test_verdict_to_dict_keeps_todays_keys():
+    d = check_coefficients([1, 2], [1, 1]).to_dict()
+    assert set(d) == VERDICT_KEYS | {"reason_code"}
+    assert set(d["methods"]) == {"kyp", "algebraic", "sweep"}
+    assert set(d["methods"]["kyp"]) == KYP_KEYS | {"attempts", "defects"}
+    assert set(d["methods"]["algebraic"]) == ALGEBRAIC_KEYS | {"defects"}
+    assert set(d["methods"]["sweep"]) == SWEEP_KEYS | {"defects"}
+    assert d["methods"]["kyp"]["attempts"] == ["optimal"] and d["methods"]["kyp"]["residues"] == []
+    assert d["reason_code"] == "strictly_positive_real" and d["admittance"] == {"num": [1.0, 2.0], "den": [1.0, 1.0]}
+    # a double pole at s = 0: no realisation, the KYP test is not attempted
+    d = check_coefficients([1], [1, 0, 0]).to_dict()
+    assert set(d["methods"]["kyp"]) == KYP_NOT_ATTEMPTED_KEYS | {"defects"}
+    assert d["methods"]["kyp"]["status"] == "not attempted" and d["methods"]["kyp"]["order"] is None
+    # 1/s^2: Re Y(jw) = -1/w^2 as well
+    assert d["methods"]["algebraic"]["defects"] == ["repeated_axis_pole", "negative_real_part"]
+    d = check_netlist(Z7, {"C1": 0.1931, "C2": 0.6447, "R": 615.0, "L1": 1e-3, "L2": 1e-3}).to_dict()
+    assert set(d) == VERDICT_KEYS | {"reason_code", "network"} and d["network"] == Z7
 
 
 # -- cross-check with python-control ----------------------------------------------------------
@@ -272,16 +380,16 @@ def test_sweep_matches_control_frequency_response(num, den):
     w = np.logspace(-3, 3, 20001)
     resp = control.frequency_response(control.tf(num, den), w)
     re = np.real(resp.complex).ravel()
-    assert v["methods"]["sweep"]["min_re"] <= re.min() + 1e-9
+    assert v.sweep.min_re <= re.min() + 1e-9
     # the grid starts 3 decades below the slowest pole or zero: the minimum at w -> 0 is off by ~1e-6
-    assert v["methods"]["sweep"]["min_re"] == pytest.approx(v["methods"]["algebraic"]["min_even_poly"], abs=1e-5)
+    assert v.sweep.min_re == pytest.approx(v.algebraic.min_even_poly, abs=1e-5)
 
 
 @pytest.mark.parametrize("num, den", CONTROL_CASES[:-1])
 def test_matches_control_ispassive(num, den):
     control = pytest.importorskip("control")
     pytest.importorskip("cvxopt")  # control.ispassive solves its LMI with cvxopt
-    assert control.ispassive(control.tf(num, den)) == check_coefficients(num, den)["positive_real"]
+    assert control.ispassive(control.tf(num, den)) == check_coefficients(num, den).positive_real
 
 
 def test_control_ispassive_misses_a_narrow_band_violation():
@@ -291,11 +399,18 @@ def test_control_ispassive_misses_a_narrow_band_violation():
     num, den = CONTROL_CASES[-1]
     ours = check_coefficients(num, den)
     assert control.ispassive(control.tf(num, den)) is True
-    assert ours["positive_real"] is False
-    assert ours["methods"]["algebraic"]["min_even_poly"] < 0 and ours["methods"]["sweep"]["min_re"] < 0
+    assert ours.positive_real is False
+    assert ours.algebraic.min_even_poly < 0 and ours.sweep.min_re < 0
 
 
 # -- CLI ---------------------------------------------------------------------------------------
+
+@pytest.fixture(autouse=True)
+def _only_this_command(monkeypatch):
+    """The CLI tests build ``hmdv`` with the passivity command alone, so that they test it and not
+    whether every other command imports."""
+    monkeypatch.setattr(studies.cli, "COMMANDS", ("passivity",))
+
 
 def _cli_json(capsys, *argv):
     assert main(["passivity", *argv, "--json"]) == 0
@@ -305,6 +420,7 @@ def _cli_json(capsys, *argv):
 def test_cli_coeffs_json_shape(capsys):
     out = _cli_json(capsys, "--coeffs", "num=1.2e-3,0.8,35,210,400;den=2e-5,0.01,1.3,20,100")
     assert out["positive_real"] is True and isinstance(out["reason"], str)
+    assert out["reason_code"] == "strictly_positive_real"
     assert {"status", "feasible", "margin"} <= set(out["methods"]["kyp"])
     assert {"min_even_poly", "ok"} <= set(out["methods"]["algebraic"])
     assert {"min_re", "at_omega"} <= set(out["methods"]["sweep"])
@@ -320,6 +436,8 @@ def test_cli_network_netlist_and_result(capsys, tmp_path):
     c = _cli_json(capsys, "--result", str(path))
     assert a["positive_real"] and b["positive_real"] and c["positive_real"]
     assert a["admittance"] == b["admittance"] == c["admittance"]
+    d = _cli_json(capsys, "--network", "Z7", "--paper-values")
+    assert d["positive_real"] and d["admittance"] == a["admittance"]
 
 
 @pytest.mark.parametrize("argv", [
@@ -327,12 +445,25 @@ def test_cli_network_netlist_and_result(capsys, tmp_path):
     ["--coeffs", "num=1,2;den=0"], ["--coeffs", "num=1,2"], ["--coeffs", "num=1;den=1;foo=2"],
     ["--network", "Z7"], ["--network", "Z7", "--values", "L1=1,L2=1,C1=1,C2=1"],
     ["--network", "Z7", "--values", "L1=1,L2=1,C1=1,C2=1,R=abc"], ["--network", "Z99", "--values", "R=1"],
-    ["--result", "/nonexistent/result.json"],
+    ["--result", "/nonexistent/result.json"], ["--network", "Z7", "--values", "L1=1,L2=1,C1=1,C2=1,R=1,R=2"],
+    ["--network", "Z7", "--values", "L1=1,L2=1,C1=1,C2=1,R=1,X=2"], ["--netlist", Z7, "--paper-values"],
+    ["--coeffs", "num=1;den=1", "--values", "R=1"], ["--coeffs", "num=1;den=1", "--paper-values"],
 ])
 def test_cli_bad_input_is_one_line_exit_2(capsys, argv):
     assert main(["passivity", *argv]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("hmdv passivity: error:") and "\n" not in err
+
+
+def test_cli_missing_result_file_names_it(capsys):
+    assert main(["passivity", "--result", "/nonexistent/result.json"]) == 2
+    assert "cannot read /nonexistent/result.json" in capsys.readouterr().err
+
+
+def test_cli_negative_time_is_an_argparse_error(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["passivity", "--coeffs", "num=1;den=1", "--time", "-1"])
+    assert exc.value.code == 2 and "--time" in capsys.readouterr().err
 
 
 def test_cli_result_file_without_keys(capsys, tmp_path):
@@ -346,11 +477,9 @@ def test_cli_result_file_without_keys(capsys, tmp_path):
 # Speed is a benchmark, not a test: `hmdv passivity --coeffs ... --time 50` prints the median.
 
 def test_time_option_reports_the_median(capsys):
-    from studies.cli import main
-
     argv = ["passivity", "--coeffs", "num=1.2e-3,0.8,35,210,400;den=2e-5,0.01,1.3,20,100", "--time", "3", "--json"]
     assert main(argv) == 0
-    out = __import__("json").loads(capsys.readouterr().out)
+    out = json.loads(capsys.readouterr().out)
     assert out["positive_real"] is True
     timing = next(v for v in out.values() if isinstance(v, dict) and "median_s" in v)
     assert timing["repeats"] == 3 and 0 < timing["median_s"] <= timing["max_s"]
@@ -358,19 +487,36 @@ def test_time_option_reports_the_median(capsys):
 
 # -- the paper -------------------------------------------------------------------------------------
 
-def test_paper_report():
-    pytest.importorskip("formulations.paper.data")
-    from formulations.passivity import paper_report
+@pytest.fixture(scope="module")
+def report():
+    return paper_report()
 
-    rows = {r["network"]: r for r in paper_report()["rows"]}
+
+def test_paper_report(report):
+    rows = {r.network: r for r in report.rows}
     assert len(rows) == 9
     for r in rows.values():
-        assert r["network_verdict"]["positive_real"], (r["network"], r["network_verdict"]["reason"])
-        assert r["printed_equals_network"] == (not r["printed_disagreements"])
-        if r["printed_equals_network"]:
-            assert r["printed_verdict"]["positive_real"]
+        assert r.network_verdict.positive_real, (r.network, r.network_verdict.reason)
+        assert r.printed_equals_network == (not r.printed_disagreements)
+        if r.printed_equals_network:
+            assert r.printed_verdict.positive_real
     # the misprinted H of Z4 and Z9 makes the printed admittance non-positive-real at Table 2
     for name in ("Z4", "Z9"):
-        assert [d["coefficient"] for d in rows[name]["printed_disagreements"]] == ["H"]
-        assert not rows[name]["printed_verdict"]["positive_real"]
-        assert rows[name]["printed_verdict"]["min_re"] < 0
+        assert [d["coefficient"] for d in rows[name].printed_disagreements] == ["H"]
+        assert not rows[name].printed_verdict.positive_real
+        assert rows[name].printed_verdict.algebraic.min_even_poly < 0
+        assert rows[name].printed_verdict.reason_code is Reason.NOT_POSITIVE_REAL
+        assert report.row(name) is rows[name]
+
+
+def test_paper_report_to_dict_keeps_todays_keys(report):
+    d = report.to_dict()
+    assert set(d) == {"rows", "markdown"} and d["markdown"] == report.markdown
+    assert "| Z4 | H | no |" in d["markdown"]
+    for row in d["rows"]:
+        assert set(row) == ROW_KEYS
+        assert set(row["network_verdict"]) == set(row["printed_verdict"]) == SUMMARY_KEYS | {"reason_code"}
+    z9 = next(r for r in d["rows"] if r["network"] == "Z9")
+    assert z9["printed_verdict"]["positive_real"] is False and z9["printed_verdict"]["min_re"] < 0
+    assert z9["printed_verdict"]["reason_code"] == "not_positive_real"
+    json.dumps(d, allow_nan=False)
