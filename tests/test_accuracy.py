@@ -56,6 +56,7 @@ def check(net, values):
     return 0.0 if all_but_undamped(exact) else err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(PRESETS))
 def test_presets_at_corners_random_points_and_paper_values(name):
     net = resolve(name)

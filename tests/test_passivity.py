@@ -405,13 +405,6 @@ def test_control_ispassive_misses_a_narrow_band_violation():
 
 # -- CLI ---------------------------------------------------------------------------------------
 
-@pytest.fixture(autouse=True)
-def _only_this_command(monkeypatch):
-    """The CLI tests build ``hmdv`` with the passivity command alone, so that they test it and not
-    whether every other command imports."""
-    monkeypatch.setattr(studies.cli, "COMMANDS", ("passivity",))
-
-
 def _cli_json(capsys, *argv):
     assert main(["passivity", *argv, "--json"]) == 0
     return json.loads(capsys.readouterr().out)
