@@ -29,14 +29,21 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 from functools import lru_cache
 
+import casadi as ca
 import numpy as np
+import sympy as sp
 
+from formulations.errors import InputError
 from formulations.h2 import lyapunov as h2
-from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.h2.graph import CASADI, rms_function
+from formulations.model.quartercar import OUTPUTS, QuarterCar, make_quarter_car
 from formulations.model.road import Road
 from formulations.model.vehicle import Vehicle
+from formulations.operating_point import OperatingPoint
+from formulations.paper.presets import SYMBOLS, printed
 
 PER = ("road_displacement", "white_noise")
 
@@ -54,15 +61,18 @@ def resolvent_response(A: np.ndarray, B: np.ndarray, C: np.ndarray, freqs_hz) ->
     return np.einsum("ij,fjk->fi", C, X)
 
 
-def frequency_response(model: QuarterCar, params: dict, freqs_hz, road: Road = Road(),
-                       vehicle: Vehicle = Vehicle(), per: str = "road_displacement") -> dict:
+def frequency_response(model: QuarterCar, params: dict, freqs_hz, point: OperatingPoint | None = None,
+                       per: str = "road_displacement") -> dict:
     """Complex gains of BA, SWS, DTL (module notes give the two normalisations ``per``).
 
+    ``point`` gives the vehicle and the road (default :meth:`OperatingPoint.at`).
     Returns ``{"BA": array, "SWS": array, "DTL": array}`` over ``freqs_hz``.
     """
     if per not in PER:
-        raise ValueError(f"per must be one of {PER}, got {per!r}")
-    A, B, C = model.state_space(vehicle, params, road.decay_per_s, road.gain)
+        raise InputError(f"per must be one of {', '.join(PER)}, got {per!r}")
+    point = point if point is not None else OperatingPoint.at()
+    road = point.road
+    A, B, C = model.state_space(point.vehicle, params, road.decay_per_s, road.gain)
     n = A.shape[0]
     rows = np.vstack([C, np.eye(n)[-1:]])            # outputs and the road displacement state
     H = resolvent_response(A, B, rows, freqs_hz)
@@ -95,8 +105,6 @@ def equivalent_damping_ratio(netlist, values: dict, freqs_hz, vehicle: Vehicle =
 
 def _printed_coefficients(name: str, values: dict) -> dict:
     """The paper's printed A..J of ``name`` (Eq. 9/11/13, Appendix) at the element values."""
-    from formulations.paper.presets import SYMBOLS, printed
-
     subs = {SYMBOLS[k]: float(v) for k, v in values.items() if k in SYMBOLS}
     return {k: float(e.subs(subs)) for k, e in printed(name).items()}
 
@@ -125,19 +133,17 @@ def printed_T_modulus(name: str, values: dict, freqs_hz, motor_constant: float, 
             + (D**2 - 2 * C * E) * w**2 + E**2
         with np.errstate(invalid="ignore", divide="ignore"):
             return motor_constant * np.sqrt(n2 / d2)
-    raise ValueError(f"form must be eq21, eq22 or admittance, got {form!r}")
+    raise InputError(f"form must be eq21, eq22 or admittance, got {form!r}")
 
 
 @lru_cache(maxsize=1)
 def printed_eq22_check() -> dict:
-    """Symbolic check of the paper's Eq. (19)-(22) (sympy; a few ms, cached).
+    """Symbolic check of the paper's Eq. (19)-(22) (sympy, cached).
 
     Returns a JSON-able dict: the expansion of |P(jw)|^2 for P = F s^4 + G s^3 + H s^2 + I s + J
     (and for A..E) derived here beside Eq. (22)'s printed one, coefficient by coefficient, and
     the verdicts on Eq. (19)-(21).
     """
-    import sympy as sp
-
     w = sp.Symbol("omega", positive=True)
 
     def expansion(c4, c3, c2, c1, c0):
@@ -184,11 +190,6 @@ def printed_eq22_check() -> dict:
 # ---------------------------------------------------------------------------------------------
 @lru_cache(maxsize=32)
 def _state_matrix_function(key, vehicle: Vehicle, road: Road):
-    import casadi as ca
-
-    from formulations.h2.graph import CASADI
-    from formulations.model.quartercar import make_quarter_car
-
     model = make_quarter_car(key)
     p = ca.SX.sym("p", len(model.parameter_names))
     A, _, _ = model.state_space(vehicle, {n: p[i] for i, n in enumerate(model.parameter_names)},
@@ -200,8 +201,40 @@ def _key(model: QuarterCar):
     return None if model.network is None else model.network.text()
 
 
-def batch_rms(model: QuarterCar, P, road: Road = Road(), vehicle: Vehicle = Vehicle(),
-              parallelization: str = "serial") -> dict:
+@dataclass(frozen=True)
+class BatchRMS:
+    """RMS of many parameter columns (:func:`batch_rms`).
+
+    Attributes
+    ----------
+    rms
+        N x 3 array of (BA, SWS, DTL), NaN where the loop is not stable.
+    stable
+        Bool array of length N.
+    n_trusted, n_fallback, n_unstable
+        Columns kept from CasADi, sent to the numpy evaluator, and without an RMS.
+    casadi_s, eig_s, fallback_s, total_s
+        Wall times of the mapped RMS call, the eigenvalue test, the fallback and all.
+    """
+
+    rms: np.ndarray
+    stable: np.ndarray
+    n_trusted: int
+    n_fallback: int
+    n_unstable: int
+    casadi_s: float
+    eig_s: float
+    fallback_s: float
+    total_s: float
+
+    def to_dict(self) -> dict:
+        return {"rms": self.rms.tolist(), "stable": self.stable.tolist(), "n_trusted": self.n_trusted,
+                "n_fallback": self.n_fallback, "n_unstable": self.n_unstable, "casadi_s": self.casadi_s,
+                "eig_s": self.eig_s, "fallback_s": self.fallback_s, "total_s": self.total_s}
+
+
+def batch_rms(model: QuarterCar, P, point: OperatingPoint | None = None,
+              parallelization: str = "serial") -> BatchRMS:
     """RMS (BA, SWS, DTL) at every column of ``P`` (SI values in ``model.parameter_names`` order).
 
     The RMS of all columns comes from one mapped CasADi call (``Function.map``), the state
@@ -209,23 +242,16 @@ def batch_rms(model: QuarterCar, P, road: Road = Road(), vehicle: Vehicle = Vehi
     exactly as :func:`formulations.h2.graph.evaluate_casadi` does point by point: columns whose
     eigenvalues all lie in the trusted band keep the CasADi value, clearly unstable ones get NaN,
     and the few in between go to :func:`formulations.h2.lyapunov.evaluate` (NaN where it finds no RMS).
-
-    Returns
-    -------
-    dict
-        ``rms`` (N x 3 float array, NaN where not stable), ``stable`` (bool N), counts
-        ``n_trusted``, ``n_fallback``, ``n_unstable`` and wall times ``casadi_s``, ``eig_s``,
-        ``fallback_s``, ``total_s``.
+    ``point`` gives the vehicle and the road (default :meth:`OperatingPoint.at`).
     """
-    from formulations.h2.lyapunov import TRUSTED_EPS
-    from formulations.h2.graph import rms_function
-
+    point = point if point is not None else OperatingPoint.at()
+    road, vehicle = point.road, point.vehicle
     P = np.asarray(P, dtype=float)
     if P.ndim == 1:
         P = P[:, None]
     n_par, N = P.shape
     if n_par != len(model.parameter_names):
-        raise ValueError(f"P must have {len(model.parameter_names)} rows ({', '.join(model.parameter_names)})")
+        raise InputError(f"P must have {len(model.parameter_names)} rows ({', '.join(model.parameter_names)})")
     t0 = time.perf_counter()
     rms = np.array(rms_function(model, vehicle, road).map(N, parallelization)(P)).T.reshape(N, 3)
     t1 = time.perf_counter()
@@ -239,8 +265,8 @@ def batch_rms(model: QuarterCar, P, road: Road = Road(), vehicle: Vehicle = Vehi
         abscissa[finite] = np.max(np.linalg.eigvals(As[finite]).real, axis=1)
     scale = np.abs(As).sum(axis=1).max(axis=1)
     t2 = time.perf_counter()
-    trusted = finite & (abscissa < -TRUSTED_EPS * scale)
-    unstable = ~finite | (abscissa > TRUSTED_EPS * scale)
+    trusted = finite & (abscissa < -h2.TRUSTED_EPS * scale)
+    unstable = ~finite | (abscissa > h2.TRUSTED_EPS * scale)
     middle = ~trusted & ~unstable
     out = np.where(trusted[:, None], rms, np.nan)
     out[trusted & ~np.all(np.isfinite(rms) & (rms > 0), axis=1)] = np.nan
@@ -252,11 +278,10 @@ def batch_rms(model: QuarterCar, P, road: Road = Road(), vehicle: Vehicle = Vehi
             out[j] = np.nan
     t3 = time.perf_counter()
     stable = np.all(np.isfinite(out), axis=1)
-    return {"rms": out, "stable": stable, "n_trusted": int(trusted.sum()), "n_fallback": int(middle.sum()),
-            "n_unstable": int((~stable).sum()), "casadi_s": t1 - t0, "eig_s": t2 - t1,
-            "fallback_s": t3 - t2, "total_s": t3 - t0}
+    return BatchRMS(out, stable, int(trusted.sum()), int(middle.sum()), int((~stable).sum()),
+                    t1 - t0, t2 - t1, t3 - t2, t3 - t0)
 
 
 __all__ = ["resolvent_response", "frequency_response", "critical_damping", "damper_damping_ratio",
            "equivalent_damping_ratio", "printed_T_modulus", "printed_eq22_check", "batch_rms",
-           "PER"]
+           "BatchRMS", "PER"]

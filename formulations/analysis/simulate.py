@@ -17,12 +17,13 @@ from scipy.linalg import block_diag
 
 from formulations.h2.lyapunov import NotStable, gramian, is_stable
 from formulations.model.quartercar import OUTPUTS, QuarterCar
-from formulations.model.road import Road
-from formulations.model.vehicle import Vehicle
+from formulations.operating_point import OperatingPoint
 
 
 @dataclass(frozen=True)
 class Simulation:
+    """One simulated loop: time, road displacement and the three outputs, sampled every ``dt_s``."""
+
     time_s: np.ndarray
     road_m: np.ndarray
     outputs: dict  # "BA" (m/s^2), "SWS" (m), "DTL" (N) -> array
@@ -57,14 +58,17 @@ def _psd_sqrt(M: np.ndarray) -> np.ndarray:
     return V * np.sqrt(np.clip(w, 0.0, None))
 
 
-def simulate_many(models, road: Road = Road(), vehicle: Vehicle = Vehicle(), duration_s: float = 100.0,
+def simulate_many(models, point: OperatingPoint | None = None, duration_s: float = 100.0,
                   dt_s: float = 1e-3, seed: int = 0) -> list[Simulation]:
     """Simulate several ``(QuarterCar, params)`` loops driven by the *same* road realisation.
 
-    The loops are stacked block-diagonally and driven by one white noise, so every block's
-    road state is the same sample path.
+    ``point`` gives the vehicle and the road (default :meth:`OperatingPoint.at`). The loops are
+    stacked block-diagonally and driven by one white noise, so every block's road state is the
+    same sample path.
     """
-    blocks = [m.state_space(vehicle, p, road.decay_per_s, road.gain) for m, p in models]
+    point = point if point is not None else OperatingPoint.at()
+    road = point.road
+    blocks = [m.state_space(point.vehicle, p, road.decay_per_s, road.gain) for m, p in models]
     for (A, B, C), (m, _) in zip(blocks, models):
         if not is_stable(A, B, C):
             raise NotStable(f"the closed loop with {', '.join(m.parameter_names)} is not asymptotically stable")
@@ -87,7 +91,10 @@ def simulate_many(models, road: Road = Road(), vehicle: Vehicle = Vehicle(), dur
             for i in range(len(models))]
 
 
-def simulate(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehicle = Vehicle(),
+def simulate(model: QuarterCar, params: dict, point: OperatingPoint | None = None,
              duration_s: float = 100.0, dt_s: float = 1e-3, seed: int = 0) -> Simulation:
-    """Simulate one loop from its stationary distribution."""
-    return simulate_many([(model, params)], road, vehicle, duration_s, dt_s, seed)[0]
+    """Simulate one loop from its stationary distribution (``point`` as in :func:`simulate_many`)."""
+    return simulate_many([(model, params)], point, duration_s, dt_s, seed)[0]
+
+
+__all__ = ["Simulation", "discretise", "simulate", "simulate_many"]
