@@ -1,38 +1,44 @@
 """Shared pieces of the analyses: the budgets, paper tables by speed, units and helpers.
 
-Output helpers (directories, Agg figures, CSV), road and RMS shorthands, the injectable
-solver (:func:`default_solver`, :func:`optimise`) and :func:`build_models`.
+Output helpers (directories, Agg figures, CSV), RMS and provenance shorthands at an
+:class:`~formulations.operating_point.OperatingPoint`, the injectable solver
+(:func:`default_solver`, :func:`optimise` and its typed :class:`Optimum`) and :func:`build_models`.
 """
 from __future__ import annotations
 
 import csv
 import math
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from tqdm import tqdm
 
-from formulations.paper import data as paper
-from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
 from formulations.h2.lyapunov import NotStable, evaluate
-from formulations.paper.presets import resolve
 from formulations.model.quartercar import OUTPUTS, QuarterCar
+from formulations.operating_point import OperatingPoint
+from formulations.paper import data as paper
+from formulations.paper.presets import resolve
 from formulations.problems.retuned import best_damper
-from formulations.defaults import DEFAULT_NOISE_INTENSITY
-from formulations.model.road import Road
-from formulations.model.vehicle import Vehicle
+from solvers import SOLVERS
 
 from ..runs import record
 
+#: the speeds of the paper's Tables 4, 3 and 5, m/s
+PAPER_SPEEDS_M_S = (10.0, 20.0, 30.0)
+#: the paper's Tables 3-5 by speed
+PAPER_BY_SPEED = dict(zip(PAPER_SPEEDS_M_S, (paper.TABLE4_10MS, paper.TABLE3, paper.TABLE5_30MS)))
+UNITS = {"BA": "m/s²", "SWS": "m", "DTL": "N"}
 
 #: keyword arguments of each analysis for the two budgets (see the notes of :mod:`studies.analyses`)
 BUDGETS = {
     "quick": {
-        "speed_sweep": dict(speeds=(10.0, 20.0, 30.0), n_starts=4),
+        "speed_sweep": dict(speeds=PAPER_SPEEDS_M_S, n_starts=4),
         "frequency_responses": dict(n_freq=200),
         "equivalent_damping_ratio": dict(n_freq=200),
         "sensitivity_maps": dict(n=21, n_r=41),
-        "time_domain": dict(speeds=(10.0, 20.0, 30.0), duration_s=120.0, dt_s=2e-3),
+        "time_domain": dict(speeds=PAPER_SPEEDS_M_S, duration_s=120.0, dt_s=2e-3),
         "motor_constant_study": dict(networks=("Z1", "Z3", "Z7"), n_constants=8, n_starts=3),
     },
     "full": {
@@ -40,21 +46,16 @@ BUDGETS = {
         "frequency_responses": dict(n_freq=800),
         "equivalent_damping_ratio": dict(n_freq=800),
         "sensitivity_maps": dict(n=41, n_r=101),
-        "time_domain": dict(speeds=(10.0, 20.0, 30.0), duration_s=600.0, dt_s=1e-3),
+        "time_domain": dict(speeds=PAPER_SPEEDS_M_S, duration_s=600.0, dt_s=1e-3),
         "motor_constant_study": dict(networks=tuple(f"Z{i}" for i in range(1, 10)), n_constants=15, n_starts=8),
     },
 }
-#: the paper's Tables 3-5 by speed
-PAPER_BY_SPEED = {10.0: paper.TABLE4_10MS, 20.0: paper.TABLE3, 30.0: paper.TABLE5_30MS}
-UNITS = {"BA": "m/s²", "SWS": "m", "DTL": "N"}
 
 
 # ---------------------------------------------------------------------------------------------
 # helpers
 # ---------------------------------------------------------------------------------------------
 def _progress(iterable, progress, **kw):
-    from tqdm import tqdm
-
     return tqdm(iterable, file=sys.stderr, disable=not progress, leave=False, **kw)
 
 
@@ -65,6 +66,7 @@ def _out(out_dir) -> Path:
 
 
 def _figure(rows, cols, w=4.2, h=3.2):
+    # matplotlib is the heaviest import of the package: loaded only when a figure is drawn
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -86,15 +88,27 @@ def _write_csv(path: Path, rows: list[dict]) -> str:
     return str(path)
 
 
-def _road(speed, noise_intensity) -> Road:
-    return Road(speed_m_s=float(speed), noise_intensity=noise_intensity or DEFAULT_NOISE_INTENSITY)
+def _point(point: OperatingPoint | None) -> OperatingPoint:
+    return point if point is not None else OperatingPoint.at()
 
 
-def _rms(model, params, road, vehicle) -> dict | None:
+def _point_provenance(point: OperatingPoint) -> dict:
+    """The flat operating-point fields of a provenance, beside the whole point."""
+    return {"speed_m_s": point.speed_m_s, "noise_intensity": point.noise_intensity,
+            "baseline_damping_Ns_per_m": point.baseline_damping_Ns_per_m,
+            "motor_constant": point.motor_constant, "operating_point": point.to_dict()}
+
+
+def _rms(model, params, point: OperatingPoint) -> dict | None:
     try:
-        return {k: float(v) for k, v in evaluate(model, params, road, vehicle).as_dict().items()}
+        return {k: float(v) for k, v in evaluate(model, params, point.road, point.vehicle).as_dict().items()}
     except NotStable:
         return None
+
+
+def _baseline(point: OperatingPoint) -> dict | None:
+    """RMS of Z0, the conventional suspension with the point's baseline damper."""
+    return _rms(QuarterCar(None), {"c": point.baseline_damping_Ns_per_m}, point)
 
 
 def _ratios(rms, base):
@@ -107,8 +121,6 @@ def _feasible(ratios) -> bool:
 
 def default_solver(n_starts: int = 4, budget: int | None = None):
     """``solver(problem, x0=None, seed=0) -> Result``: IPOPT multistart, in process, x0 as first start."""
-    from solvers import SOLVERS
-
     def solve(problem, x0=None, seed=0):
         return SOLVERS["multistart"](problem, x0=x0, budget=budget, seed=seed, n_starts=n_starts, scheduler="sync")
 
@@ -120,10 +132,47 @@ def _solver_name(solver) -> str:
     return getattr(solver, "description", getattr(solver, "__name__", repr(solver)))
 
 
-def optimise(problem, solver, warm_starts=(), seed: int = 0) -> dict:
-    """Best of ``solver`` runs from each warm start (one run from its default if none), as a run record.
+@dataclass(frozen=True)
+class Start:
+    """Outcome of one solver run of :func:`optimise`."""
 
-    Warm start ``i`` runs with seed ``seed + i``; the record has ``starts`` (J, feasible per run).
+    J: float | None
+    feasible: bool
+    status: str
+
+    def to_dict(self) -> dict:
+        return {"J": self.J, "feasible": self.feasible, "status": self.status}
+
+
+@dataclass(frozen=True)
+class Optimum:
+    """Best of the solver runs of :func:`optimise`.
+
+    ``values``, ``rms``, ``J``, ``feasible``, ``violation`` and ``x`` (log10 values) are the best
+    run's; ``starts`` has one :class:`Start` per run; ``record`` is the best run's record from
+    :func:`studies.runs.record` (without its history).
+    """
+
+    values: dict | None
+    rms: dict | None
+    J: float | None
+    feasible: bool
+    violation: float | None
+    x: tuple
+    starts: tuple
+    solver: str
+    record: dict
+
+    def to_dict(self) -> dict:
+        return {**self.record, "x": list(self.x), "starts": [s.to_dict() for s in self.starts],
+                "solver": self.solver}
+
+
+def optimise(problem, solver, warm_starts=(), seed: int = 0) -> Optimum:
+    """Best of ``solver`` runs from each warm start (one run from its default if none).
+
+    Warm start ``i`` runs with seed ``seed + i``; the best run is the feasible one of least J,
+    else the one of least constraint violation.
     """
     warm = [None] if not len(warm_starts) else [np.clip(np.asarray(w, float), problem.lower, problem.upper)
                                                  for w in warm_starts]
@@ -132,29 +181,30 @@ def optimise(problem, solver, warm_starts=(), seed: int = 0) -> dict:
         np.nan_to_num(np.asarray(r.g, float), nan=np.inf), 0.0)))))
     rec = record(problem, best)
     rec.pop("history", None)
-    rec["x"] = [float(v) for v in best.x]
-    rec["starts"] = [{"J": r.f if r.feasible else None, "feasible": bool(r.feasible), "status": r.status}
-                     for r in results]
-    rec["solver"] = _solver_name(solver)
-    return rec
+    return Optimum(values=rec["values"], rms=rec["rms"], J=rec["J"], feasible=rec["feasible"],
+                   violation=rec["violation"], x=tuple(float(v) for v in best.x),
+                   starts=tuple(Start(r.f if r.feasible else None, bool(r.feasible), r.status) for r in results),
+                   solver=_solver_name(solver), record=rec)
 
 
 def _x_of(problem, values: dict) -> np.ndarray:
     return np.array([math.log10(values[n]) for n in problem.table2.names])
 
 
-def build_models(labels, optimised: dict, baseline_damping: float = DEFAULT_BASELINE_DAMPING_NS_PER_M,
-                 z0_star_damping: float | None = None, road: Road = Road(), vehicle: Vehicle = Vehicle()) -> dict:
+def build_models(labels, optimised: dict, point: OperatingPoint | None = None,
+                 z0_star_damping: float | None = None) -> dict:
     """``{label: (QuarterCar, params)}`` for ``Z0``, ``Z0*`` and preset networks with ``optimised[label]`` values.
 
-    Z0* is computed with :func:`formulations.problems.retuned.best_damper` unless ``z0_star_damping`` is given.
+    Z0 has the point's baseline damper; Z0* the damper ``z0_star_damping`` (N s/m) if given, else
+    :func:`formulations.problems.retuned.best_damper` at ``point`` (default :meth:`OperatingPoint.at`).
     """
+    point = _point(point)
     models = {}
     for label in labels:
         if label == "Z0":
-            models[label] = (QuarterCar(None), {"c": float(baseline_damping)})
+            models[label] = (QuarterCar(None), {"c": point.baseline_damping_Ns_per_m})
         elif label == "Z0*":
-            c = z0_star_damping or best_damper(road, vehicle, baseline_damping)["damping_Ns_per_m"]
+            c = best_damper(point)["damping_Ns_per_m"] if z0_star_damping is None else z0_star_damping
             models[label] = (QuarterCar(None), {"c": float(c)})
         else:
             models[label] = (QuarterCar(resolve(label)), dict(optimised[label]))

@@ -5,18 +5,14 @@ import math
 
 import numpy as np
 
-from formulations.paper import data as paper
 from formulations.analysis import responses as resp
+from formulations.operating_point import OperatingPoint
+from formulations.paper import data as paper
 from formulations.paper.presets import resolve
-from formulations.model.vehicle import Vehicle
 from solvers.result import jsonable
 
-from .common import _figure, _out, _write_csv
+from .common import _figure, _out, _point, _point_provenance, _write_csv
 
-
-# ---------------------------------------------------------------------------------------------
-# Eq. (18)-(23), Fig. 8: equivalent damping ratio
-# ---------------------------------------------------------------------------------------------
 #: what the text of Section 4.2 reads off Fig. 8 (at the Table 2 values)
 FIG8_CLAIMS = {
     "Z7": "stays around 0.2 after 2 Hz",
@@ -27,7 +23,7 @@ FIG8_CLAIMS = {
 
 def equivalent_damping_ratio(values: dict, networks=("Z1", "Z3", "Z7"), out_dir="results/damping_ratio",
                              f_min_hz: float = 0.1, f_max_hz: float = 50.0, n_freq: int = 200,
-                             vehicle: Vehicle = Vehicle(), dampers: dict | None = None,
+                             point: OperatingPoint | None = None, dampers: dict | None = None,
                              report_hz=(0.1, 0.9, 2.0, 12.0, 50.0)) -> dict:
     """zeta_e(f) = |k_t k_e Y(j 2 pi f)| / (2 sqrt(k_s m_s)) at our ``values`` and at the paper's Table 2 values.
 
@@ -35,7 +31,10 @@ def equivalent_damping_ratio(values: dict, networks=("Z1", "Z3", "Z7"), out_dir=
     constant zeta of Eq. (18) (e.g. Z0 and Z0*). Also evaluates the paper's printed forms at
     its own values (Eq. (20)/(21) as printed, i.e. k |Z_e|; Eq. (22) as printed) and records
     the symbolic check of Eq. (19)-(22) (:func:`formulations.analysis.responses.printed_eq22_check`).
+    Only the vehicle of ``point`` (default :meth:`OperatingPoint.at`) enters.
     """
+    point = _point(point)
+    vehicle = point.vehicle
     f = np.logspace(math.log10(f_min_hz), math.log10(f_max_hz), int(n_freq))
     k = vehicle.motor_constant
     ours = {n: resp.equivalent_damping_ratio(resolve(n), values[n], f, vehicle) for n in networks if n in values}
@@ -83,6 +82,7 @@ def equivalent_damping_ratio(values: dict, networks=("Z1", "Z3", "Z7"), out_dir=
         "dampers": zeta_dampers, "fig8_claims": FIG8_CLAIMS,
         "eq22_check": check, "findings": check["findings"],
         "files": {"png": str(png), "csv": csv_path},
-        "provenance": {"networks": list(networks), "values": values, "paper_values": {n: paper.TABLE2_SI[n] for n in networks},
-                       "motor_constant": k, "critical_damping_Ns_per_m": crit, "f_hz": [f_min_hz, f_max_hz, int(n_freq)]},
+        "provenance": {**_point_provenance(point), "networks": list(networks), "values": values,
+                       "paper_values": {n: paper.TABLE2_SI[n] for n in networks},
+                       "critical_damping_Ns_per_m": crit, "f_hz": [f_min_hz, f_max_hz, int(n_freq)]},
     })

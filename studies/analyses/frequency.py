@@ -6,26 +6,21 @@ import math
 import numpy as np
 
 from formulations.analysis import responses as resp
-from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
 from formulations.model.quartercar import OUTPUTS
-from formulations.model.vehicle import Vehicle
+from formulations.operating_point import OperatingPoint
 from solvers.result import jsonable
 
-from .common import _figure, _model_provenance, _out, _road, _write_csv, build_models
+from .common import _figure, _model_provenance, _out, _point, _point_provenance, _write_csv, build_models
 
 
-# ---------------------------------------------------------------------------------------------
-# Fig. 7: frequency responses
-# ---------------------------------------------------------------------------------------------
-def frequency_responses(models: dict | None = None, out_dir="results/frequency", f_min_hz: float = 0.1, f_max_hz: float = 50.0,
-                        n_freq: int = 200, per: str = "road_displacement", speed_m_s: float = 20.0,
-                        noise_intensity: float | None = None, vehicle: Vehicle = Vehicle(),
-                        report_hz=(1.0, 2.0, 5.0, 10.0), optimised: dict | None = None,
-                        labels=("Z0", "Z0*", "Z1", "Z3", "Z7"), baseline_damping: float | None = None) -> dict:
+def frequency_responses(models: dict | None = None, out_dir="results/frequency", f_min_hz: float = 0.1,
+                        f_max_hz: float = 50.0, n_freq: int = 200, per: str = "road_displacement",
+                        point: OperatingPoint | None = None, report_hz=(1.0, 2.0, 5.0, 10.0),
+                        optimised: dict | None = None, labels=("Z0", "Z0*", "Z1", "Z3", "Z7")) -> dict:
     """|H(j 2 pi f)| of BA, SWS, DTL for each ``{label: (QuarterCar, params)}``; one PNG, three log-log panels.
 
     ``models=None`` builds ``labels`` with :func:`build_models` from ``optimised`` (network values)
-    and ``baseline_damping`` (Z0* retuned at ``speed_m_s``).
+    at ``point`` (Z0 with its baseline damper, Z0* retuned there; default :meth:`OperatingPoint.at`).
 
     ``per="road_displacement"`` (default): gain per metre of road displacement, BA in (m/s²)/m,
     SWS in m/m, DTL in N/m (speed-independent); ``per="white_noise"``: per unit of the road
@@ -34,16 +29,15 @@ def frequency_responses(models: dict | None = None, out_dir="results/frequency",
     Returns per label the peak gain and its frequency of each output, the gains at
     ``report_hz``, and the ratio of each gain to the first label's (Z0 by convention) there.
     """
-    road = _road(speed_m_s, noise_intensity)
+    point = _point(point)
     if models is None:
-        models = build_models(labels, optimised or {}, baseline_damping or DEFAULT_BASELINE_DAMPING_NS_PER_M,
-                              road=road, vehicle=vehicle)
+        models = build_models(labels, {} if optimised is None else optimised, point)
     f = np.logspace(math.log10(f_min_hz), math.log10(f_max_hz), int(n_freq))
-    H = {label: {k: np.abs(v) for k, v in resp.frequency_response(m, p, f, road, vehicle, per).items()}
+    H = {label: {k: np.abs(v) for k, v in resp.frequency_response(m, p, f, point, per).items()}
          for label, (m, p) in models.items()}
     at = {}
     for label, (m, p) in models.items():
-        g = resp.frequency_response(m, p, list(report_hz), road, vehicle, per)
+        g = resp.frequency_response(m, p, list(report_hz), point, per)
         at[label] = {k: {str(hz): float(abs(g[k][j])) for j, hz in enumerate(report_hz)} for k in OUTPUTS}
     first = next(iter(models))
     summary = {}
@@ -72,6 +66,5 @@ def frequency_responses(models: dict | None = None, out_dir="results/frequency",
     csv_path = _write_csv(out / "frequency_responses.csv", rows)
     return jsonable({"summary": summary, "per": per, "units": unit,
                      "files": {"png": str(png), "csv": csv_path},
-                     "provenance": {"models": _model_provenance(models), "speed_m_s": speed_m_s,
-                                    "noise_intensity": road.noise_intensity, "motor_constant": vehicle.motor_constant,
+                     "provenance": {**_point_provenance(point), "models": _model_provenance(models),
                                     "f_hz": [f_min_hz, f_max_hz, int(n_freq)]}})

@@ -3,24 +3,80 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
-from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
+from formulations.operating_point import OperatingPoint
 from formulations.problems.retuned import best_damper
-from formulations.model.vehicle import Vehicle
 from solvers.result import jsonable
 
 from ..problems import table2_problem
-from .common import _figure, _out, _progress, _road, _solver_name, _write_csv, default_solver, optimise
+from .common import (Optimum, _figure, _out, _point, _point_provenance, _progress, _solver_name, _write_csv,
+                     default_solver, optimise)
 
 
-# ---------------------------------------------------------------------------------------------
-# motor constant study
-# ---------------------------------------------------------------------------------------------
-def default_constants(n: int = 8, top: float = 1e4) -> list[float]:
-    """``n`` log-spaced k_t k_e from Table 1's 0.9801 to ``top``."""
-    return np.logspace(math.log10(Vehicle().motor_constant), math.log10(top), int(n)).tolist()
+@dataclass(frozen=True)
+class MotorPoint:
+    """The best design of one network at one motor constant (:func:`motor_constant_study`).
+
+    ``J`` is None where no feasible design was found; ``found_in`` is the pass (``"forward"``,
+    ``"backward"``) that found it; ``max_inerter_kg`` is the largest capacitor of the box times k.
+    """
+
+    motor_constant: float
+    optimum: Optimum
+    J_z0_star: float
+    max_inerter_kg: float
+    found_in: str
+
+    @property
+    def J(self) -> float | None:
+        return self.optimum.J if self.optimum.feasible else None
+
+    @property
+    def feasible(self) -> bool:
+        return self.optimum.feasible
+
+    @property
+    def ratio_to_z0_star(self) -> float | None:
+        return None if self.J is None else self.J / self.J_z0_star
+
+    def better_than(self, other: "MotorPoint") -> bool:
+        """Feasible first, then lower J; among infeasible ones the lower violation."""
+        if self.feasible != other.feasible:
+            return self.feasible
+        if self.feasible:
+            return self.J < other.J - 1e-9
+        return self._violation() < other._violation()
+
+    def _violation(self) -> float:
+        return math.inf if self.optimum.violation is None else self.optimum.violation
+
+    def to_dict(self) -> dict:
+        o = self.optimum
+        return {"motor_constant": self.motor_constant, "J": self.J, "feasible": self.feasible, "values": o.values,
+                "rms": o.rms, "violation": o.violation, "starts": [s.to_dict() for s in o.starts],
+                "ratio_to_z0_star": self.ratio_to_z0_star, "max_inerter_kg": self.max_inerter_kg,
+                "found_in": self.found_in}
+
+
+@dataclass(frozen=True)
+class MotorCurve:
+    """One network over the motor constants: its points, the crossings of each margin, its best J."""
+
+    points: tuple
+    beats_z0_star_by: dict
+    best_J: float | None
+
+    def to_dict(self) -> dict:
+        return {"points": [p.to_dict() for p in self.points], "beats_z0_star_by": self.beats_z0_star_by,
+                "best_J": self.best_J}
+
+
+def default_constants(n: int = 8, top: float = 1e4, point: OperatingPoint | None = None) -> list[float]:
+    """``n`` log-spaced k_t k_e from the point's (Table 1's 0.9801 by default) to ``top``."""
+    return np.logspace(math.log10(_point(point).motor_constant), math.log10(top), int(n)).tolist()
 
 
 def _rescale(problem, x, k_old, k_new):
@@ -54,9 +110,8 @@ def crossing(constants, ratios, level: float):
 
 
 def motor_constant_study(networks=("Z1", "Z3", "Z7"), constants=None, out_dir="results/motor_constant",
-                         n_constants: int = 8, speed_m_s: float = 20.0, noise_intensity: float | None = None,
-                         baseline_damping: float | None = None, solver=None, n_starts: int = 3, seed: int = 0,
-                         margins=(0.05, 0.10), passes: int = 2, progress: bool = True) -> dict:
+                         n_constants: int = 8, point: OperatingPoint | None = None, solver=None, n_starts: int = 3,
+                         seed: int = 0, margins=(0.05, 0.10), passes: int = 2, progress: bool = True) -> dict:
     """Best J of each network as k_t k_e grows from 0.98 to 1e4, against Z0* (which does not depend on it).
 
     With k_t k_e = 0.98 and C <= 0.8 F a capacitor is an inerter of at most 0.78 kg; R and L
@@ -68,61 +123,50 @@ def motor_constant_study(networks=("Z1", "Z3", "Z7"), constants=None, out_dir="r
     keeps the better, so a local optimum found at one k is tried at its neighbours both ways.
     ``margins``: report the k at which a network's DTL is ``margin`` below Z0*'s
     (J_net <= (1 - margin) J_Z0*), by log-linear interpolation between the last point above and
-    the first at or below the level (:func:`crossing`).
+    the first at or below the level (:func:`crossing`). ``point`` (default :meth:`OperatingPoint.at`)
+    gives everything but the motor constant, which each of ``constants`` replaces (default
+    :func:`default_constants` from the point's).
     """
     t_start = time.perf_counter()
     solver = solver or default_solver(n_starts)
-    constants = [float(k) for k in (constants if constants is not None else default_constants(n_constants))]
-    c_pas = float(baseline_damping or DEFAULT_BASELINE_DAMPING_NS_PER_M)
-    road = _road(speed_m_s, noise_intensity)
-    z_star = best_damper(road, Vehicle(), c_pas)
+    point = _point(point)
+    constants = [float(k) for k in (constants if constants is not None else default_constants(n_constants,
+                                                                                              point=point))]
+    z_star = best_damper(point)
     J_star = z_star["J"]
+    c_max = point.box.capacitance_F[1]
     curves = {}
 
-    def point(k, rec, pass_name):
-        J = rec["J"] if rec["feasible"] else None
-        return {"motor_constant": k, "J": J, "feasible": rec["feasible"], "values": rec["values"],
-                "rms": rec["rms"], "violation": rec["violation"], "starts": rec["starts"],
-                "ratio_to_z0_star": None if J is None else J / J_star, "max_inerter_kg": 0.8 * k,
-                "found_in": pass_name, "x": rec["x"]}
-
-    def better(new, old):
-        if new["feasible"] != old["feasible"]:
-            return new["feasible"]
-        if new["feasible"]:
-            return new["J"] < old["J"] - 1e-9
-        return (new["violation"] or math.inf) < (old["violation"] or math.inf)
+    def at(k, best, pass_name):
+        return MotorPoint(k, best, J_star, c_max * k, pass_name)
 
     for net in _progress(networks, progress, desc="networks"):
-        problems = [table2_problem(net, speed_m_s, noise_intensity, c_pas, Vehicle().with_motor_constant(k))
-                    for k in constants]
-        pts = []
+        problems = [table2_problem(net, point.replace(motor_constant=k)) for k in constants]
+        pts: list[MotorPoint] = []
         for i, k in enumerate(_progress(constants, progress, desc=f"{net} forward")):
-            warm = [] if i == 0 else [pts[-1]["x"], _rescale(problems[i], pts[-1]["x"], constants[i - 1], k)]
-            pts.append(point(k, optimise(problems[i], solver, warm, seed + 1000 * i), "forward"))
+            x = None if i == 0 else pts[-1].optimum.x
+            warm = [] if i == 0 else [x, _rescale(problems[i], x, constants[i - 1], k)]
+            pts.append(at(k, optimise(problems[i], solver, warm, seed + 1000 * i), "forward"))
         if passes > 1:                      # backward: warm-start each k from the next k's optimum
             for i in _progress(range(len(constants) - 2, -1, -1), progress, desc=f"{net} backward"):
                 nxt = pts[i + 1]
-                if not nxt["feasible"]:
+                if not nxt.feasible:
                     continue
-                warm = [_rescale(problems[i], nxt["x"], constants[i + 1], constants[i])]
-                cand = point(constants[i], optimise(problems[i], solver, warm, seed + 1000 * i + 500), "backward")
-                if better(cand, pts[i]):
+                warm = [_rescale(problems[i], nxt.optimum.x, constants[i + 1], constants[i])]
+                cand = at(constants[i], optimise(problems[i], solver, warm, seed + 1000 * i + 500), "backward")
+                if cand.better_than(pts[i]):
                     pts[i] = cand
-        for p in pts:
-            p.pop("x")
-        ratios = [p["ratio_to_z0_star"] for p in pts]
-        curves[net] = {"points": pts,
-                       "beats_z0_star_by": {f"{int(round(m * 100))}%": crossing(constants, ratios, 1 - m)
-                                            for m in margins},
-                       "best_J": min((p["J"] for p in pts if p["J"] is not None), default=None)}
+        ratios = [p.ratio_to_z0_star for p in pts]
+        curves[net] = MotorCurve(tuple(pts),
+                                 {f"{int(round(m * 100))}%": crossing(constants, ratios, 1 - m) for m in margins},
+                                 min((p.J for p in pts if p.J is not None), default=None))
     out = _out(out_dir)
     fig, axes = _figure(1, 2, w=5.0)
     for net, c in curves.items():
-        ks = [p["motor_constant"] for p in c["points"]]
-        axes[0, 0].semilogx(ks, [np.nan if p["J"] is None else p["J"] for p in c["points"]], "o-", label=net)
-        axes[0, 1].semilogx(ks, [np.nan if p["ratio_to_z0_star"] is None else p["ratio_to_z0_star"]
-                                 for p in c["points"]], "o-", label=net)
+        ks = [p.motor_constant for p in c.points]
+        axes[0, 0].semilogx(ks, [np.nan if p.J is None else p.J for p in c.points], "o-", label=net)
+        axes[0, 1].semilogx(ks, [np.nan if p.ratio_to_z0_star is None else p.ratio_to_z0_star
+                                 for p in c.points], "o-", label=net)
     axes[0, 0].axhline(J_star, color="k", ls="--", label=f"Z0* (J={J_star:.4f})")
     axes[0, 0].axhline(1.0, color="gray", lw=0.8)
     for m in margins:
@@ -138,18 +182,18 @@ def motor_constant_study(networks=("Z1", "Z3", "Z7"), constants=None, out_dir="r
     axes[0, 1].set_title("against the retuned damper Z0*")
     png = out / "motor_constant.png"
     fig.savefig(png, dpi=120)
-    flat = [{"network": net, "motor_constant": p["motor_constant"], "J": p["J"], "feasible": p["feasible"],
-             "ratio_to_z0_star": p["ratio_to_z0_star"], "violation": p["violation"],
-             "values": " ".join(f"{a}={v:.6g}" for a, v in (p["values"] or {}).items())}
-            for net, c in curves.items() for p in c["points"]]
+    flat = [{"network": net, "motor_constant": p.motor_constant, "J": p.J, "feasible": p.feasible,
+             "ratio_to_z0_star": p.ratio_to_z0_star, "violation": p.optimum.violation,
+             "values": " ".join(f"{a}={v:.6g}" for a, v in (p.optimum.values or {}).items())}
+            for net, c in curves.items() for p in c.points]
     csv_path = _write_csv(out / "motor_constant.csv", flat)
     return jsonable({
         "constants": constants, "z0_star": {"damping_Ns_per_m": z_star["damping_Ns_per_m"], "J": J_star,
                                             "rms": z_star["rms"]},
-        "networks": curves, "wall_s": time.perf_counter() - t_start,
+        "networks": {net: c.to_dict() for net, c in curves.items()},
+        "wall_s": time.perf_counter() - t_start,
         "files": {"png": str(png), "csv": csv_path},
-        "provenance": {"networks": list(networks), "speed_m_s": speed_m_s, "noise_intensity": road.noise_intensity,
-                       "baseline_damping_Ns_per_m": c_pas, "solver": _solver_name(solver), "seed": seed,
+        "provenance": {**_point_provenance(point), "networks": list(networks), "solver": _solver_name(solver), "seed": seed,
                        "warm_start": "previous optimum as is and rescaled to the same mechanical network",
                        "passes": passes,
                        "margins": list(margins)},

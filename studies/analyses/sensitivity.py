@@ -6,13 +6,12 @@ import time
 import numpy as np
 
 from formulations.analysis import responses as resp
-from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
-from formulations.paper.presets import resolve
 from formulations.model.quartercar import OUTPUTS, QuarterCar
-from formulations.model.vehicle import Vehicle
+from formulations.operating_point import OperatingPoint
+from formulations.paper.presets import resolve
 from solvers.result import jsonable
 
-from .common import UNITS, _figure, _out, _progress, _rms, _road, _write_csv
+from .common import UNITS, _baseline, _figure, _out, _point, _point_provenance, _progress, _rms, _write_csv
 
 
 #: Table 6's pairs and the figure each belongs to
@@ -21,9 +20,6 @@ PAIR_FIGURE = {("C1", "C2"): "Fig. 9(a-c)", ("L1", "L2"): "Fig. 9(d-f)", ("C1", 
                ("C2", "L1"): "Fig. 10(d-f)", ("R", "C1"): "Fig. 11(a-c)", ("R", "L1"): "Fig. 11(d-f)"}
 
 
-# ---------------------------------------------------------------------------------------------
-# Table 6, Figs. 9-12: sensitivity maps
-# ---------------------------------------------------------------------------------------------
 def _trend(x, y) -> str:
     y = np.asarray(y, float)
     ok = np.isfinite(y)
@@ -48,9 +44,8 @@ def _trend(x, y) -> str:
 
 
 def sensitivity_maps(values: dict, network: str = "Z7", out_dir="results/sensitivity", pairs=DEFAULT_PAIRS,
-                     span: float = 0.5, n: int = 15, n_r: int = 31, speed_m_s: float = 20.0,
-                     noise_intensity: float | None = None, baseline_damping: float | None = None,
-                     vehicle: Vehicle = Vehicle(), parallelization: str = "serial", progress: bool = True) -> dict:
+                     span: float = 0.5, n: int = 15, n_r: int = 31, point: OperatingPoint | None = None,
+                     parallelization: str = "serial", progress: bool = True) -> dict:
     """BA, SWS, DTL RMS on n x n grids of element pairs, each over (1 -/+ span) x its value (Table 6).
 
     ``values`` are the centre (our optimum, or ``paper.TABLE2_SI["Z7"]`` for the paper's own
@@ -58,33 +53,34 @@ def sensitivity_maps(values: dict, network: str = "Z7", out_dir="results/sensiti
     (:func:`formulations.analysis.responses.batch_rms`: CasADi ``Function.map`` over the grid columns +
     batched eigenvalue stability test); unstable points are NaN (grey in the maps). Plus a 1-D
     sweep of R over the same span (Fig. 12). Reports evaluations per second, the trend of each
-    output along each axis through the centre, and the relative range over each map.
+    output along each axis through the centre, and the relative range over each map. Everything
+    is evaluated at ``point`` (default :meth:`OperatingPoint.at`); ``feasible_fraction`` is against
+    its baseline Z0.
     """
-    road = _road(speed_m_s, noise_intensity)
-    c_pas = float(baseline_damping or DEFAULT_BASELINE_DAMPING_NS_PER_M)
+    point = _point(point)
     model = QuarterCar(resolve(network))
     names = model.parameter_names
     centre = np.array([float(values[k]) for k in names])
-    base = _rms(QuarterCar(None), {"c": c_pas}, road, vehicle)
-    centre_rms = _rms(model, dict(zip(names, centre)), road, vehicle)
+    base = _baseline(point)
+    centre_rms = _rms(model, dict(zip(names, centre)), point)
     axis = np.linspace(1 - span, 1 + span, int(n))
     out = _out(out_dir)
     results, flat, n_evals, t_eval = {}, [], 0, 0.0
-    resp.batch_rms(model, centre[:, None], road, vehicle)     # build the mapped functions outside the timing
+    resp.batch_rms(model, centre[:, None], point)     # build the mapped functions outside the timing
     for a, b in _progress(pairs, progress, desc="sensitivity maps"):
         ia, ib = names.index(a), names.index(b)
         A, Bm = np.meshgrid(axis * centre[ia], axis * centre[ib], indexing="xy")   # rows: b, columns: a
         P = np.repeat(centre[:, None], A.size, axis=1)
         P[ia], P[ib] = A.ravel(), Bm.ravel()
-        res = resp.batch_rms(model, P, road, vehicle, parallelization)
+        res = resp.batch_rms(model, P, point, parallelization)
         n_evals += A.size
-        t_eval += res["total_s"]
-        grids = {k: res["rms"][:, i].reshape(A.shape) for i, k in enumerate(OUTPUTS)}
+        t_eval += res.total_s
+        grids = {k: res.rms[:, i].reshape(A.shape) for i, k in enumerate(OUTPUTS)}
         mid = len(axis) // 2
         results[f"{a}-{b}"] = {
             "figure": PAIR_FIGURE.get((a, b), ""),
             "axis_a": (axis * centre[ia]).tolist(), "axis_b": (axis * centre[ib]).tolist(),
-            "unstable_points": int(res["n_unstable"]), "fallback_points": int(res["n_fallback"]),
+            "unstable_points": res.n_unstable, "fallback_points": res.n_fallback,
             "range": {k: [float(np.nanmin(g)), float(np.nanmax(g))] if np.isfinite(g).any() else None
                       for k, g in grids.items()},
             "relative_range": {k: float((np.nanmax(g) - np.nanmin(g)) / np.nanmedian(g)) if np.isfinite(g).any()
@@ -104,7 +100,7 @@ def sensitivity_maps(values: dict, network: str = "Z7", out_dir="results/sensiti
             lo, hi = (np.nanmin(grids[k]), np.nanmax(grids[k])) if g.count() else (np.nan, np.nan)
             if g.count() >= 4 and hi > lo:
                 if hi > 10 * lo > 0:           # wide range: log-spaced levels
-                    from matplotlib.colors import LogNorm
+                    from matplotlib.colors import LogNorm   # heavy: only where a figure is drawn
 
                     cs = ax.contourf(A, Bm, g, levels=np.geomspace(lo, hi, 16), norm=LogNorm(lo, hi), cmap="viridis")
                 else:
@@ -124,12 +120,12 @@ def sensitivity_maps(values: dict, network: str = "Z7", out_dir="results/sensiti
     r_axis = np.linspace(1 - span, 1 + span, int(n_r)) * centre[ir]
     P = np.repeat(centre[:, None], len(r_axis), axis=1)
     P[ir] = r_axis
-    res = resp.batch_rms(model, P, road, vehicle, parallelization)
+    res = resp.batch_rms(model, P, point, parallelization)
     n_evals += len(r_axis)
-    t_eval += res["total_s"]
+    t_eval += res.total_s
     fig, axes = _figure(1, 3)
     for i, k in enumerate(OUTPUTS):
-        axes[0, i].plot(r_axis, res["rms"][:, i], "-")
+        axes[0, i].plot(r_axis, res.rms[:, i], "-")
         axes[0, i].axvline(centre[ir], color="r", lw=0.8)
         axes[0, i].set_xlabel("R (ohm)")
         axes[0, i].set_ylabel(f"RMS {k} ({UNITS[k]})")
@@ -137,25 +133,23 @@ def sensitivity_maps(values: dict, network: str = "Z7", out_dir="results/sensiti
     png_r = out / "sensitivity_R.png"
     fig.savefig(png_r, dpi=110)
     for j, r in enumerate(r_axis):
-        flat.append({"pair": "R", "R": float(r), **{k: float(res["rms"][j, i]) for i, k in enumerate(OUTPUTS)}})
+        flat.append({"pair": "R", "R": float(r), **{k: float(res.rms[j, i]) for i, k in enumerate(OUTPUTS)}})
     csv_path = _write_csv(out / "sensitivity.csv", flat)
     # throughput against the point-by-point numpy path on a sample
     sample = P[:, :: max(1, len(r_axis) // 10)]
     t0 = time.perf_counter()
     for col in sample.T:
-        _rms(model, dict(zip(names, col)), road, vehicle)
+        _rms(model, dict(zip(names, col)), point)
     serial_rate = sample.shape[1] / (time.perf_counter() - t0)
     return jsonable({
         "maps": results,
-        "R_sweep": {"R_ohm": r_axis.tolist(), **{k: res["rms"][:, i].tolist() for i, k in enumerate(OUTPUTS)},
-                    "trend": {k: _trend(r_axis, res["rms"][:, i]) for i, k in enumerate(OUTPUTS)},
-                    "unstable_points": int(res["n_unstable"])},
+        "R_sweep": {"R_ohm": r_axis.tolist(), **{k: res.rms[:, i].tolist() for i, k in enumerate(OUTPUTS)},
+                    "trend": {k: _trend(r_axis, res.rms[:, i]) for i, k in enumerate(OUTPUTS)},
+                    "unstable_points": res.n_unstable},
         "centre_rms": centre_rms, "baseline_rms": base,
         "throughput": {"evaluations": n_evals, "batched_s": t_eval, "batched_evals_per_s": n_evals / t_eval,
                        "serial_numpy_evals_per_s": serial_rate, "speedup": n_evals / t_eval / serial_rate},
         "files": {"csv": csv_path, "png": [r["png"] for r in results.values()] + [str(png_r)]},
-        "provenance": {"network": network, "values": dict(zip(names, centre.tolist())), "span": span,
-                       "grid": [int(n), int(n)], "n_r": int(n_r), "speed_m_s": speed_m_s,
-                       "noise_intensity": road.noise_intensity, "baseline_damping_Ns_per_m": c_pas,
-                       "motor_constant": vehicle.motor_constant, "parallelization": parallelization},
+        "provenance": {**_point_provenance(point), "network": network, "values": dict(zip(names, centre.tolist())),
+                       "span": span, "grid": [int(n), int(n)], "n_r": int(n_r), "parallelization": parallelization},
     })
