@@ -1,38 +1,41 @@
 """The Section 3.3 / 4 analyses: Z0*, frequency responses, equivalent damping ratio, sensitivity
 maps, time domain, speed sweep and motor-constant sweep, on small grids and cheap solvers."""
+import csv
 import json
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy import optimize
+from scipy import linalg, optimize
 
-from formulations.paper import data as paper
 from formulations.analysis import responses as resp
-from formulations.h2.lyapunov import evaluate
-from formulations.paper.presets import resolve
-from formulations.model.quartercar import QuarterCar
-from formulations.problems.retuned import best_damper, damper_point
-from formulations.model.road import Road
 from formulations.analysis.simulate import discretise, simulate_many
+from formulations.h2.lyapunov import evaluate
+from formulations.model.quartercar import QuarterCar
+from formulations.model.road import Road
 from formulations.model.vehicle import Vehicle
+from formulations.operating_point import OperatingPoint
+from formulations.paper import data as paper
+from formulations.paper.presets import resolve
+from formulations.problems.retuned import best_damper, damper_point
+from solvers import SOLVERS
 from studies import analyses as an
 
 #: our Table 2 optimum of Z7 at 20 m/s (IPOPT multistart), SI
 Z7_OPT = {"C1": 0.7999997194368295, "R": 0.0007975504012819534, "L1": 1.0001472794610672e-09,
           "C2": 2.8280602414436155e-05, "L2": 1.0001786203144717e-09}
 C_PAS = 860.6
+#: the point of the paper's Table 2 (20 m/s), the baseline damper written out
+POINT = OperatingPoint.at(speed_m_s=20.0, baseline_damping_Ns_per_m=C_PAS)
 
 
 @pytest.fixture(scope="module")
 def z0_star():
-    return best_damper(Road(speed_m_s=20.0), Vehicle(), C_PAS)
+    return best_damper(POINT)
 
 
 def _cheap_solver(problem, x0=None, seed=0):
-    from solvers import SOLVERS
-
     return SOLVERS["ipopt"](problem, x0=x0, budget=60, seed=seed)
 
 
@@ -42,11 +45,11 @@ def _jsonable(d):
 
 # ------------------------------------------------------------------------------------- Z0*
 def test_best_damper_matches_direct_one_dimensional_search(z0_star):
-    road, vehicle = Road(speed_m_s=20.0), Vehicle()
+    road, vehicle = POINT.road, POINT.vehicle
     assert z0_star["feasible"] and z0_star["J"] < 1.0
     # direct search 1: a plain log grid over two decades, no refinement
     grid = np.logspace(2, 4, 801)
-    pts = [damper_point(c, road, vehicle, C_PAS) for c in grid]
+    pts = [damper_point(c, POINT) for c in grid]
     feasible = [p for p in pts if p["feasible"]]
     best_grid = min(feasible, key=lambda p: p["J"])
     assert z0_star["J"] <= best_grid["J"] + 1e-12
@@ -64,13 +67,13 @@ def test_best_damper_matches_direct_one_dimensional_search(z0_star):
 
 # ------------------------------------------------------------------------ frequency response
 def test_frequency_response_against_direct_resolvent():
-    model, road, vehicle = QuarterCar(resolve("Z7")), Road(speed_m_s=20.0), Vehicle()
+    model, road, vehicle = QuarterCar(resolve("Z7")), POINT.road, POINT.vehicle
     f = 3.7
     A, B, C = model.state_space(vehicle, Z7_OPT, road.decay_per_s, road.gain)
     s = 2j * np.pi * f
     direct = C @ np.linalg.inv(s * np.eye(A.shape[0]) - A) @ B
-    per_w = resp.frequency_response(model, Z7_OPT, [f], road, vehicle, per="white_noise")
-    per_z = resp.frequency_response(model, Z7_OPT, [f], road, vehicle)
+    per_w = resp.frequency_response(model, Z7_OPT, [f], POINT, per="white_noise")
+    per_z = resp.frequency_response(model, Z7_OPT, [f], POINT)
     h_road = road.gain / (s + road.decay_per_s)         # z_r = b / (s + a) w
     for i, k in enumerate(("BA", "SWS", "DTL")):
         assert per_w[k][0] == pytest.approx(direct[i, 0], rel=1e-9)
@@ -94,7 +97,7 @@ def test_damper_frequency_response_against_newton_equations(z0_star):
 
 
 def test_frequency_responses_analysis(tmp_path, z0_star):
-    models = an.build_models(("Z0", "Z0*", "Z7"), {"Z7": Z7_OPT}, C_PAS, z0_star["damping_Ns_per_m"])
+    models = an.build_models(("Z0", "Z0*", "Z7"), {"Z7": Z7_OPT}, POINT, z0_star["damping_Ns_per_m"])
     out = an.frequency_responses(models, tmp_path, n_freq=30)
     _jsonable(out)
     assert Path(out["files"]["png"]).stat().st_size > 1000
@@ -149,10 +152,10 @@ def test_batch_rms_agrees_with_pointwise_and_marks_unstable():
     P = centre[:, None] * np.array([[1.0, 0.6, 1.4, 1.0]] * len(names))
     P[names.index("R"), 3] = -1e-3          # a negative resistance is a negative damper: unstable
     out = resp.batch_rms(model, P)
-    assert out["n_unstable"] == 1 and np.all(np.isnan(out["rms"][3])) and not out["stable"][3]
+    assert out.n_unstable == 1 and np.all(np.isnan(out.rms[3])) and not out.stable[3]
     for j in range(3):
         ref = evaluate(model, dict(zip(names, P[:, j]))).as_dict()
-        assert out["rms"][j] == pytest.approx([ref["BA"], ref["SWS"], ref["DTL"]], rel=1e-7)
+        assert out.rms[j] == pytest.approx([ref["BA"], ref["SWS"], ref["DTL"]], rel=1e-7)
 
 
 def test_sensitivity_maps_small(tmp_path):
@@ -160,10 +163,14 @@ def test_sensitivity_maps_small(tmp_path):
     _jsonable(out)
     m = out["maps"]["R-C1"]
     assert m["unstable_points"] == 0 and len(m["axis_a"]) == 5
-    assert out["throughput"]["batched_evals_per_s"] > 0 and out["throughput"]["evaluations"] == 57
+    t = out["throughput"]
+    assert t["evaluations"] == 2 * 5 * 5 + 7                  # two 5 x 5 maps and the 7-point R sweep
+    assert t["batched_evals_per_s"] == pytest.approx(t["evaluations"] / t["batched_s"], rel=1e-12)
+    assert t["speedup"] == pytest.approx(t["batched_evals_per_s"] / t["serial_numpy_evals_per_s"], rel=1e-12)
     assert out["R_sweep"]["trend"]["SWS"].startswith("increasing")   # less damping with larger R
     # one grid point against the pointwise evaluation
-    rows = [r for r in __import__("csv").DictReader(open(out["files"]["csv"])) if r["pair"] == "R-C1"]
+    with open(out["files"]["csv"]) as fh:
+        rows = [r for r in csv.DictReader(fh) if r["pair"] == "R-C1"]
     r0 = rows[7]
     vals = dict(Z7_OPT, R=float(r0["R"]), C1=float(r0["C1"]))
     assert float(r0["DTL"]) == pytest.approx(evaluate(QuarterCar(resolve("Z7")), vals).DTL, rel=1e-7)
@@ -173,8 +180,6 @@ def test_sensitivity_maps_small(tmp_path):
 # --------------------------------------------------------------------------- time domain
 def _van_loan(A, B, q, dt):
     """The textbook block-exponential discretisation, as an independent reference."""
-    from scipy import linalg
-
     n = A.shape[0]
     M = np.zeros((2 * n, 2 * n))
     M[:n, :n], M[:n, n:], M[n:, n:] = -A, q * B @ B.T, A.T
@@ -192,7 +197,7 @@ def test_discretise_stationary_matches_van_loan():
 
 
 def test_time_domain_agrees_with_h2(tmp_path, z0_star):
-    models = an.build_models(("Z0", "Z0*", "Z7"), {"Z7": Z7_OPT}, C_PAS, z0_star["damping_Ns_per_m"])
+    models = an.build_models(("Z0", "Z0*", "Z7"), {"Z7": Z7_OPT}, POINT, z0_star["damping_Ns_per_m"])
     out = an.time_domain(models, speeds=(20.0,), out_dir=tmp_path, duration_s=80.0, dt_s=4e-3, seed=5,
                          progress=False)
     _jsonable(out)
@@ -203,7 +208,7 @@ def test_time_domain_agrees_with_h2(tmp_path, z0_star):
             assert abs(r["simulated_rms"][k] - r["h2_rms"][k]) <= 3 * r["standard_error"][k]
             assert r["standard_error"][k] < 0.1 * r["h2_rms"][k]
     # one road for all three models (each block's copy of z_r agrees to rounding, ~1e-8 relative)
-    sims = simulate_many(list(models.values()), Road(), Vehicle(), 2.0, 4e-3, 1)
+    sims = simulate_many(list(models.values()), OperatingPoint.at(), 2.0, 4e-3, 1)
     road_m = sims[0].road_m
     assert all(np.max(np.abs(s.road_m - road_m)) <= 1e-7 * np.max(np.abs(road_m)) for s in sims)
 
@@ -225,6 +230,24 @@ def test_speed_sweep_small(tmp_path):
         assert rows[(speed, "Z0*", "reoptimised")]["J"] <= 1.0
     assert Path(out["files"]["csv"]).exists() and Path(out["files"]["png"]).exists()
     assert out["provenance"]["baseline_damping_Ns_per_m"] == C_PAS
+    assert out["provenance"]["operating_point"] == POINT.to_dict()
+
+
+def test_speed_sweep_follows_the_operating_point(tmp_path):
+    """A non-default point reaches every row: its baseline damper is Z0's, its speed the reference."""
+    point = OperatingPoint.at(speed_m_s=25.0, baseline_damping_Ns_per_m=1000.0, noise_intensity=0.5)
+    out = an.speed_sweep({"Z7": Z7_OPT}, speeds=(10.0,), out_dir=tmp_path, reoptimise=False, point=point,
+                         progress=False)
+    rows = {(r["suspension"], r["mode"]): r for r in out["rows"]}
+    z0 = rows[("Z0", "fixed")]
+    assert z0["values"] == {"c": 1000.0}
+    ref = evaluate(QuarterCar(None), {"c": 1000.0}, Road(speed_m_s=10.0, noise_intensity=0.5), Vehicle())
+    assert z0["rms"]["DTL"] == pytest.approx(ref.DTL, rel=1e-12)
+    z7 = evaluate(QuarterCar(resolve("Z7")), Z7_OPT, Road(speed_m_s=10.0, noise_intensity=0.5), Vehicle())
+    assert rows[("Z7", "fixed")]["J"] == pytest.approx(z7.DTL / ref.DTL, rel=1e-12)
+    assert rows[("Z0*", "fixed")]["tuned_at_m_s"] == 25.0 and "tuned_at_m_s" not in z0
+    assert out["provenance"]["reference_speed_m_s"] == 25.0
+    assert out["provenance"]["operating_point"] == point.to_dict()
 
 
 # --------------------------------------------------------------------- motor constant sweep

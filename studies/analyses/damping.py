@@ -44,7 +44,8 @@ def equivalent_damping_ratio(values: dict, networks=("Z1", "Z3", "Z7"), out_dir=
                          for form in ("eq21", "eq22", "admittance")} for n in networks}
     printed_paper_units = {n: resp.printed_T_modulus(n, paper.TABLE2_mF_mH[n], report_hz, k, "eq21") / crit
                            for n in networks}
-    zeta_dampers = {label: resp.damper_damping_ratio(c, vehicle) for label, c in (dampers or {}).items()}
+    zeta_dampers = {label: resp.damper_damping_ratio(c, vehicle)
+                    for label, c in ({} if dampers is None else dampers).items()}
 
     def at(curves):
         return {n: {str(hz): float(resp.equivalent_damping_ratio(resolve(n), src, [hz], vehicle)[0])
