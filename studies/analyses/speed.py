@@ -11,8 +11,8 @@ from formulations.problems.retuned import best_damper
 from solvers.result import jsonable
 
 from ..problems import table2_problem
-from .common import (PAPER_BY_SPEED, PAPER_SPEEDS_M_S, _baseline, _feasible, _figure, _out, _point, _point_provenance, _progress,
-                     _ratios, _rms, _solver_name, _write_csv, _x_of, default_solver, optimise)
+from .common import (PAPER_BY_SPEED, PAPER_SPEEDS_M_S, _baseline, _feasible, _figure, _out, _point,
+                     _point_provenance, _progress, _ratios, _rms, _solver_name, _write_csv, _x_of, default_solver, optimise)
 
 
 @dataclass(frozen=True)
