@@ -25,20 +25,6 @@ function                   paper counterpart
 Budgets
 -------
 :data:`BUDGETS` holds the keyword arguments of each function for ``quick`` and ``full``.
-Measured on the 2-core machine, one process, with the speed sweep over Z1, Z3, Z7 (and the
-sensitivity maps run twice, at our optimum and at the paper's Table 2 values):
-
-=========================  =========  =========
-analysis                   quick (s)  full (s)
-=========================  =========  =========
-speed_sweep                  2.6        27
-frequency_responses          0.8         1.4
-equivalent_damping_ratio     0.6         1.0
-sensitivity_maps (each)      2.5         3.0
-time_domain                  1.4         8.1
-motor_constant_study         7.6       283   (full: all nine networks, 15 constants)
-total                       18         327
-=========================  =========  =========
 
 Optimisations go through an injectable ``solver(problem, x0=None, seed=0) -> Result``;
 the default, :func:`default_solver`, is IPOPT multistart (``solvers.SOLVERS["multistart"]``,
