@@ -6,6 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
+from formulations.operating_point import OperatingPoint
+
+from .records import RunRecord, run_key
 from .runs import run
 from .store import RunStore
 
@@ -16,14 +19,11 @@ DEFAULT_BUDGETS = {"pattern": 3000, "ipopt": 3000, "multistart": 3000, "nomad": 
 SUCCESS_RTOL = 1e-4
 
 
-def run_all(networks, solvers, seeds, out_dir, scheduler=None, budgets=None, speed_m_s=20.0,
-            progress=True, multistart_starts=8, noise_intensity=None, baseline_damping=None) -> list[dict]:
-    """Run every (network, solver, seed); finished runs are read back from ``out_dir/runs.jsonl``."""
-    from formulations.defaults import DEFAULT_BASELINE_DAMPING_NS_PER_M
-    from formulations.defaults import DEFAULT_NOISE_INTENSITY
-
-    q = noise_intensity or DEFAULT_NOISE_INTENSITY
-    c = baseline_damping or DEFAULT_BASELINE_DAMPING_NS_PER_M
+def run_all(networks, solvers, seeds: int, out_dir, scheduler=None, budgets=None,
+            point: OperatingPoint | None = None, progress=True, multistart_starts=8) -> list[RunRecord]:
+    """Run every (network, solver, seed) at ``point`` (the defaults if ``None``); finished runs are
+    read back from ``out_dir/runs.jsonl``."""
+    point = point if point is not None else OperatingPoint.at()
     budgets = {**DEFAULT_BUDGETS, **(budgets or {})}
     store = RunStore(Path(out_dir) / "runs.jsonl")
     todo = [(n, s, k) for n in networks for s in solvers for k in range(seeds)]
@@ -31,23 +31,19 @@ def run_all(networks, solvers, seeds, out_dir, scheduler=None, budgets=None, spe
     bar = _progress(len(todo), progress)
     try:
         for network, solver, seed in todo:
-            key = (network, solver, seed, budgets[solver], speed_m_s, q, c)
             bar.set_postfix_str(f"{network} {solver} seed {seed}")
-            if key not in store:
+            if run_key(network, solver, seed, budgets[solver], point) not in store:
                 options = {}
                 if solver == "multistart":
                     client = client or _client(scheduler)
                     options = {"client": client, "n_starts": multistart_starts}
-                rec = run(network, solver, seed, budgets[solver], speed_m_s, q, c, **options)
-                rec["budget"] = budgets[solver]
-                store.add(rec)
+                store.add(run(network, solver, seed, budgets[solver], point, **options))
             bar.update(1)
     finally:
         bar.close()
         if client is not None:
             client.close()
-    wanted = {(n, s, k, budgets[s], speed_m_s, q, c) for n, s, k in todo}
-    return [r for r in store.all() if store.key(r) in wanted]
+    return [store.get(run_key(n, s, k, budgets[s], point)) for n, s, k in todo]
 
 
 def _client(scheduler):
@@ -67,46 +63,46 @@ def _progress(total, enabled):
 def best_known(records) -> dict:
     best = {}
     for r in records:
-        if r["feasible"] and r["J"] is not None:
-            best[r["network"]] = min(best.get(r["network"], np.inf), r["J"])
+        if r.feasible and r.J is not None:
+            best[r.network] = min(best.get(r.network, np.inf), r.J)
     return best
 
 
 def evals_to_target(rec, target) -> int | None:
     """Evaluations the run needed to first reach ``target`` (None if it never did)."""
-    if not (rec["feasible"] and rec["J"] is not None and rec["J"] <= target):
+    if not (rec.feasible and rec.J is not None and rec.J <= target):
         return None
-    for entry in rec.get("history") or []:
+    for entry in rec.history:
         if len(entry) == 2 and entry[1] is not None and entry[1] <= target:
             return int(entry[0])
-    return int(rec["n_evals"])
+    return int(rec.n_evals)
 
 
 def summary(records) -> dict:
     """The ``hmdv bench --json`` summary."""
     best = best_known(records)
-    networks = {n: {"best_J": best.get(n)} for n in sorted({r["network"] for r in records})}
+    networks = {n: {"best_J": best.get(n)} for n in sorted({r.network for r in records})}
     solvers = {}
-    for s in sorted({r["solver"] for r in records}):
+    for s in sorted({r.solver for r in records}):
         # success is judged where some run found a feasible point; the other networks are
         # reported as "none feasible" and excluded from the rates
-        runs = [r for r in records if r["solver"] == s and r["network"] in best]
+        runs = [r for r in records if r.solver == s and r.network in best]
         ok, evals, walls = 0, [], []
         for r in runs:
-            target = best.get(r["network"], np.inf) * (1 + SUCCESS_RTOL)
+            target = best.get(r.network, np.inf) * (1 + SUCCESS_RTOL)
             e = evals_to_target(r, target)
             if e is not None:
                 ok += 1
                 evals.append(e)
-                walls.append(r["wall_s"] * e / max(r["n_evals"], 1))
+                walls.append(r.wall_s * e / max(r.n_evals, 1))
         solvers[s] = {"success_rate": ok / len(runs) if runs else 0.0,
                       "median_evals": statistics.median(evals) if evals else None,
                       "median_wall_s": statistics.median(walls) if walls else None,
-                      "median_run_wall_s": statistics.median(r["wall_s"] for r in runs) if runs else None,
+                      "median_run_wall_s": statistics.median(r.wall_s for r in runs) if runs else None,
                       "runs": len(runs),
                       "networks_within_0.1pct": sum(
-                          any(r2["feasible"] and r2["J"] is not None and r2["J"] <= best[n] * 1.001
-                              for r2 in runs if r2["network"] == n) for n in best)}
+                          any(r2.feasible and r2.J is not None and r2.J <= best[n] * 1.001
+                              for r2 in runs if r2.network == n) for n in best)}
     return {"networks": networks, "solvers": solvers}
 
 
@@ -118,14 +114,14 @@ def profiles(records, out_dir) -> dict:
     import matplotlib.pyplot as plt
 
     best = best_known(records)
-    problems = sorted({(r["network"], r["seed"]) for r in records})
-    solvers = sorted({r["solver"] for r in records})
-    dims = {r["network"]: len(r["values"] or {}) or 5 for r in records}
+    problems = sorted({(r.network, r.seed) for r in records})
+    solvers = sorted({r.solver for r in records})
+    dims = {r.network: len(r.values or {}) or 5 for r in records}
     cost = {}
     for r in records:
-        target = best.get(r["network"], np.inf) * (1 + SUCCESS_RTOL)
+        target = best.get(r.network, np.inf) * (1 + SUCCESS_RTOL)
         e = evals_to_target(r, target)
-        cost[(r["solver"], r["network"], r["seed"])] = np.inf if e is None else e
+        cost[(r.solver, r.network, r.seed)] = np.inf if e is None else e
     out = {}
     fig, ax = plt.subplots(figsize=(6, 4))
     kappa = np.logspace(0, 4, 200)

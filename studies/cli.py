@@ -21,9 +21,9 @@ COMMANDS = (
 )
 
 
-def _user_errors() -> tuple[type, ...]:
-    """Errors that mean bad input: one line and exit 2. Anything else is a bug and keeps its traceback."""
-    return (InputError, SolverInputError)
+#: errors that mean bad input: one line and exit 2; anything else is a bug and propagates
+#: (traceback, exit status 1)
+USER_ERRORS = (InputError, SolverInputError)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -41,9 +41,9 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-
-
 def main(argv=None) -> int:
+    """Run one sub-command; returns its exit status. A bug is not caught: it propagates with its
+    traceback (the ``hmdv`` script then exits with status 1)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
@@ -51,7 +51,7 @@ def main(argv=None) -> int:
         return 2
     try:
         return int(args.func(args) or 0)
-    except _user_errors() as exc:
+    except USER_ERRORS as exc:
         message = exc.args[0] if exc.args else type(exc).__name__
         print(f"hmdv {args.command}: error: {message}", file=sys.stderr)
         return 2

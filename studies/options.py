@@ -21,6 +21,7 @@ from formulations.defaults import (DEFAULT_BASELINE_DAMPING_NS_PER_M, DEFAULT_NO
                                    DEFAULT_SPEED_M_S)
 from formulations.errors import InputError
 from formulations.operating_point import ElementBox, OperatingPoint
+from formulations.paper.data import TABLE2_SI
 
 
 class UsageError(InputError):
@@ -92,11 +93,13 @@ def parse_values(text: str | None) -> dict[str, float]:
 
 
 # -- option groups -------------------------------------------------------------------------------
-def add_network_args(parser, passive: bool = True, required: bool = True, values: bool = False):
+def add_network_args(parser, passive: bool = True, required: bool = True, values: bool = False,
+                     network_help: str = "preset bridge network Z1..Z9", netlist_help: str | None = None):
     """``--network NAME | --netlist TEXT [| --passive]`` and, with ``values``, ``--values`` / ``--paper-values``."""
     group = parser.add_mutually_exclusive_group(required=required)
-    group.add_argument("--network", metavar="NAME", help="preset bridge network Z1..Z9")
-    group.add_argument("--netlist", metavar="TEXT", help='netlist, e.g. "a-c:C1 a-d:R c-b:L1 d-b:C2 c-d:L2"')
+    group.add_argument("--network", metavar="NAME", help=network_help)
+    group.add_argument("--netlist", metavar="TEXT",
+                       help=netlist_help or 'netlist, e.g. "a-c:C1 a-d:R c-b:L1 d-b:C2 c-d:L2"')
     if passive:
         group.add_argument("--passive", action="store_true", help="conventional spring-damper suspension Z0")
     if values:
@@ -117,8 +120,6 @@ def network_from(args):
 
 def values_from(args, netlist) -> dict[str, float]:
     """Element values from ``--values`` or ``--paper-values``: every element exactly once."""
-    from formulations.paper.data import TABLE2_SI
-
     if getattr(args, "paper_values", False):
         if not getattr(args, "network", None) or args.network not in TABLE2_SI:
             raise UsageError("--paper-values needs --network Z1..Z9")
@@ -147,6 +148,12 @@ def add_operating_point_args(parser, speed: bool = True, box: bool = False):
                        help="element box: paper ([1e-9, 0.8] H and F, [1e-9, 1000] ohm) or wide "
                             "([1e-12, 1e3] H and F, [1e-12, 1e6] ohm); default paper")
     return g
+
+
+def add_road_args(parser, speed: bool = True):
+    # shim until studies/commands/pareto.py (another helper's) moves to add_operating_point_args;
+    # it only keeps `hmdv` importable meanwhile: delete at merge
+    return add_operating_point_args(parser, speed=speed)
 
 
 def operating_point_from(args) -> OperatingPoint:

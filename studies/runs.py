@@ -1,36 +1,43 @@
 """One optimisation run on the Table 2 problem, recorded with everything that produced it."""
 from __future__ import annotations
 
+import math
+
 from formulations.operating_point import OperatingPoint
 from solvers import get_solver
 from solvers.problem import Evaluation
-from solvers.result import jsonable
 
-from .problems import table2_problem
+from .problems import SuspensionProblem, table2_problem
+from .records import RunRecord
 
 
 def run(network: str, solver: str, seed: int = 0, budget: int | None = None,
-        point: OperatingPoint | None = None, **options) -> dict:
-    """Solve the Table 2 problem for ``network`` at ``point`` and return a JSON-able record."""
+        point: OperatingPoint | None = None, **options) -> RunRecord:
+    """Solve the Table 2 problem for ``network`` at ``point`` (the defaults if ``None``)."""
     problem = table2_problem(network, point)
-    solve = get_solver(solver)
-    result = solve(problem, budget=budget, seed=seed, **options)
-    return record(problem, result)
+    result = get_solver(solver)(problem, budget=budget, seed=seed, **options)
+    return run_record(problem, result, budget)
 
 
-def record(problem, result) -> dict:
-    """Result of ``solve`` on a SuspensionProblem, in SI, with provenance."""
-    values = problem.table2.values(result.x) if result.x is not None else None
-    rms = problem.table2.rms(result.x) if result.x is not None else None
-    return jsonable({
-        **problem.provenance(),
-        "solver": result.solver, "seed": result.seed,
-        "values": values, "rms": rms, "baseline_rms": problem.table2.baseline(),
-        "J": result.f if rms is not None else None,
-        "g": result.g, "feasible": bool(result.feasible and rms is not None),
-        # jsonable turns the infinite violation of an undefined point into null
-        "violation": None if result.g is None else Evaluation(result.f, result.g).violation,
-        "n_evals": result.n_evals, "n_grad_evals": result.n_grad_evals,
-        "wall_s": result.wall_s, "status": result.status,
-        "history": result.history, "options": result.options,
-    })
+def run_record(problem: SuspensionProblem, result, budget: int | None = None) -> RunRecord:
+    """The :class:`RunRecord` of ``result`` (a :class:`solvers.Result`) on ``problem``, in SI."""
+    t = problem.table2
+    values = t.values(result.x) if result.x is not None else None
+    rms = t.rms(result.x) if result.x is not None else None
+    g = None if result.g is None else tuple(float(v) for v in result.g)
+    violation = None if g is None else Evaluation(result.f, g).violation
+    plain = result.to_dict()  # the solver's own JSON form of its options and history
+    return RunRecord(
+        network=problem.label, netlist=None if t.model.network is None else t.model.network.text(),
+        solver=result.solver, seed=result.seed, budget=budget, point=problem.point,
+        values=values, rms=rms, baseline_rms=t.baseline(),
+        J=float(result.f) if rms is not None and math.isfinite(result.f) else None, g=g, feasible=bool(result.feasible and rms is not None),
+        # an undefined point has an infinite violation: no least violation to report
+        violation=violation if violation is not None and math.isfinite(violation) else None,
+        n_evals=int(result.n_evals), n_grad_evals=int(result.n_grad_evals), wall_s=float(result.wall_s),
+        status=str(result.status), history=tuple(tuple(h) for h in plain["history"]), options=plain["options"])
+
+
+def record(problem: SuspensionProblem, result) -> dict:
+    """:func:`run_record` as its JSON dict, for callers that add keys of their own to it."""
+    return run_record(problem, result).to_dict()

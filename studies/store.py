@@ -4,41 +4,40 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from .options import dumps
+from .records import RunRecord
+
 
 class RunStore:
-    """One JSON record per line, keyed by the fields in ``key_fields``."""
+    """One :class:`RunRecord` per line, keyed by :meth:`RunRecord.key` (network, solver, seed, budget
+    and the operating point)."""
 
-    def __init__(self, path, key_fields=("network", "solver", "seed", "budget", "speed_m_s", "noise_intensity",
-                                         "baseline_damping_Ns_per_m")):
+    def __init__(self, path):
         self.path = Path(path)
-        self.key_fields = tuple(key_fields)
-        self.records: dict[tuple, dict] = {}
+        self.records: dict[tuple, RunRecord] = {}
         if self.path.exists():
             for line in self.path.read_text().splitlines():
                 line = line.strip()
                 if not line:
                     continue
                 try:
-                    rec = json.loads(line)
+                    rec = RunRecord.from_dict(json.loads(line))
                 except json.JSONDecodeError:
                     continue  # a line cut short by an interruption: that run is redone
-                self.records[self.key(rec)] = rec
-
-    def key(self, rec: dict) -> tuple:
-        return tuple(rec.get(k) for k in self.key_fields)
+                self.records[rec.key()] = rec
 
     def __contains__(self, key: tuple) -> bool:
         return key in self.records
 
-    def get(self, key: tuple):
+    def get(self, key: tuple) -> RunRecord | None:
         return self.records.get(key)
 
-    def add(self, rec: dict) -> None:
+    def add(self, rec: RunRecord) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         with self.path.open("a") as fh:
-            fh.write(json.dumps(rec) + "\n")
+            fh.write(dumps(rec, indent=None) + "\n")
             fh.flush()
-        self.records[self.key(rec)] = rec
+        self.records[rec.key()] = rec
 
-    def all(self) -> list[dict]:
+    def all(self) -> list[RunRecord]:
         return list(self.records.values())

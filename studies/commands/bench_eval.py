@@ -30,10 +30,18 @@ import time
 import warnings
 
 import numpy as np
+from scipy import linalg
 
-from studies.options import UsageError, emit
+from formulations.h2 import graph as h2_casadi
+from formulations.h2.lyapunov import NotStable, evaluate
+from formulations.model.netlist import Netlist
+from formulations.model.quartercar import QuarterCar
+from formulations.paper.data import TABLE2_SI
+from formulations.paper.presets import PRESETS, resolve
+from studies.options import (UsageError, add_network_args, add_operating_point_args, emit, int_at_least,
+                             operating_point_from, values_from)
 
-DEFAULT_NETLIST = "a-c:C1 a-d:R c-b:L1 d-b:C2 c-d:L2"
+DEFAULT_NETLIST = PRESETS["Z7"]
 #: an interior point for netlists without preset values, by element kind (SI)
 GENERIC_VALUES = {"R": 700.0, "L": 1e-3, "C": 0.3}
 METHODS = ("numpy", "casadi_value", "casadi_value_grad", "python_control", "scipy_lyapunov")
@@ -42,60 +50,35 @@ POINTS = 16
 
 def register(sub):
     p = sub.add_parser("bench-eval", help="time numpy, CasADi, python-control and scipy RMS evaluations",
-                       description=__doc__.splitlines()[0].split(": ", 1)[1])
-    group = p.add_mutually_exclusive_group()
-    group.add_argument("--network", metavar="NAME", help="preset bridge network Z1..Z9 (at its Table 2 values)")
-    group.add_argument("--netlist", metavar="TEXT", help=f'netlist (default "{DEFAULT_NETLIST}")')
-    p.add_argument("--values", metavar="NAME=V,...", help="element values in SI (default: Table 2 or a generic point)")
-    p.add_argument("--repeat", type=int, default=200, metavar="N", help="timed evaluations per route (default 200)")
+                       description=__doc__.splitlines()[0].split(": ", 1)[1] + ". Without --values or "
+                       "--paper-values it times a preset at the paper's Table 2 values and any other netlist at "
+                       f"R={GENERIC_VALUES['R']:g} ohm, L={GENERIC_VALUES['L']:g} H, C={GENERIC_VALUES['C']:g} F "
+                       f"(default netlist Z7, {DEFAULT_NETLIST}).")
+    add_network_args(p, passive=False, required=False, values=True)
+    p.add_argument("--repeat", type=int_at_least(1), default=200, metavar="N",
+                   help="timed evaluations per route (default 200)")
+    add_operating_point_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
 def _netlist_and_values(args):
-    from formulations.model.netlist import Netlist
-    from studies.options import parse_values
-
-    preset_name = None
+    """The netlist and the centre point: ``--values`` / ``--paper-values`` if given (every element
+    exactly once), else the documented default point of the timing."""
     if args.network is not None:
-        try:
-            from formulations.paper.presets import resolve
-        except ModuleNotFoundError as exc:
-            if exc.name != "formulations.paper.presets":
-                raise
-            raise UsageError("--network needs formulations.paper.presets, which is not available; use --netlist") from None
-        net, preset_name = resolve(args.network), args.network
+        net, preset = resolve(args.network), args.network
     else:
         net = Netlist.parse(args.netlist or DEFAULT_NETLIST)
-        preset_name = _preset_of(net.text())
-    values = parse_values(args.values)
-    if not values:
-        values = _table2(preset_name) or {n: GENERIC_VALUES[n[0]] for n in net.names}
-    return net, net.check_values(values)
-
-
-def _preset_of(text):
-    try:
-        from formulations.paper.presets import PRESETS
-    except ModuleNotFoundError:
-        return None
-    return next((name for name, t in PRESETS.items() if t == text), None)
-
-
-def _table2(name):
-    if name is None:
-        return None
-    try:
-        from formulations.paper.data import TABLE2_SI
-    except ModuleNotFoundError:
-        return None
-    return dict(TABLE2_SI[name]) if name in TABLE2_SI else None
+        preset = next((name for name, text in PRESETS.items() if text == net.text()), None)
+    if args.values or args.paper_values:
+        return net, values_from(args, net)
+    if preset in TABLE2_SI:
+        return net, dict(TABLE2_SI[preset])
+    return net, {n: GENERIC_VALUES[n[0]] for n in net.names}
 
 
 def _points(model, center, vehicle, road):
     """POINTS distinct stable points within +-20 % (log) of ``center``, the centre first."""
-    from formulations.h2.lyapunov import NotStable, evaluate
-
     rng = np.random.default_rng(2024)
     names = model.parameter_names
     base = np.array([center[n] for n in names])
@@ -134,19 +117,11 @@ def _medians_us(routes: dict, points, repeat: int) -> dict:
 
 
 def run(args) -> int:
-    import control
-    from scipy import linalg
+    import control  # python-control is only this command's reference route; keep `hmdv --help` fast
 
-    from formulations.h2 import graph as h2_casadi
-    from formulations.h2.lyapunov import evaluate
-    from formulations.model.quartercar import QuarterCar
-    from formulations.model.road import Road
-    from formulations.model.vehicle import Vehicle
-
-    if args.repeat < 1:
-        raise UsageError("--repeat must be at least 1")
     net, center = _netlist_and_values(args)
-    model, vehicle, road = QuarterCar(net), Vehicle(), Road()
+    point = operating_point_from(args)
+    model, vehicle, road = QuarterCar(net), point.vehicle, point.road
     names = model.parameter_names
     points = _points(model, center, vehicle, road)
     q = road.noise_intensity

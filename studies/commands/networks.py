@@ -1,6 +1,7 @@
 """``hmdv networks``: the preset bridge networks Z1-Z9 and where the paper's print differs."""
 from __future__ import annotations
 
+from formulations.paper.presets import PRESETS, degrees, derived_coefficients, expression_text, printed_disagreements
 from studies.options import emit
 
 
@@ -15,8 +16,6 @@ def register(sub):
 
 def describe(name: str) -> dict:
     """One network as the JSON object of ``hmdv networks --json``."""
-    from formulations.paper.presets import PRESETS, derived_coefficients, expression_text, printed_disagreements
-
     coefficients = derived_coefficients(name)
     return {
         "name": name,
@@ -27,8 +26,6 @@ def describe(name: str) -> dict:
 
 
 def _text(payload: list[dict]) -> str:
-    from formulations.paper.presets import degrees, derived_coefficients
-
     lines = [f"{'name':<5} {'netlist':<36} {'deg num/den':<12} printed coefficients that differ"]
     for item in payload:
         num, den = degrees(derived_coefficients(item["name"]))
@@ -40,8 +37,6 @@ def _text(payload: list[dict]) -> str:
 
 
 def run(args) -> int:
-    from formulations.paper.presets import PRESETS
-
     payload = [describe(name) for name in PRESETS]
     emit(args, payload, "" if getattr(args, "json", False) else _text(payload))
     return 0

@@ -1,47 +1,34 @@
 """``hmdv table2``: the paper's Tables 2 and 3 beside ours."""
 from __future__ import annotations
 
-from studies.options import UsageError, emit
-from studies.options import add_road_args
+from pathlib import Path
+
+from solvers import SOLVERS
+from studies.options import add_operating_point_args, emit, int_at_least, operating_point_from, parse_list
+from studies.table2 import DEFAULT_SOLVERS, table2
 
 
 def register(sub):
-    from studies.table2 import DEFAULT_SOLVERS
-
     p = sub.add_parser("table2", help="best optimum per network over all solvers, beside the paper's Tables 2-3",
                        description="Solve the Table 2 problem for Z1..Z9 with each solver (finished runs are reused "
-                                   "from OUT/runs.jsonl) and write table2.md, table2.csv and table2.json.")
-    p.add_argument("--out", default="results/table2", metavar="DIR")
-    p.add_argument("--solvers", default=",".join(DEFAULT_SOLVERS), help="comma-separated")
-    p.add_argument("--seed", type=int, default=0)
+                                   "from OUT/runs.jsonl) and write table2.md, table2.csv and table2.json. "
+                                   "The paper's Table 2 is at 20 m/s, so there is no --speed.")
+    p.add_argument("--out", default="results/table2", metavar="DIR",
+                   help="output directory (default results/table2)")
+    p.add_argument("--solvers", default=",".join(DEFAULT_SOLVERS), metavar="A,B",
+                   help=f"comma-separated solvers (default {','.join(DEFAULT_SOLVERS)}; known: {', '.join(SOLVERS)})")
+    p.add_argument("--seed", type=int_at_least(0), default=0, help="random seed of every run (default 0)")
     p.add_argument("--no-passivity", action="store_true", help="skip the positive-real verdict column")
-    add_road_args(p, speed=False)
-    p.add_argument("--no-progress", action="store_true")
-    p.add_argument("--json", action="store_true", help="print the JSON list")
+    add_operating_point_args(p, speed=False, box=True)
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--json", action="store_true",
+                   help="print the rows as a JSON list (every row says feasible; J is null unless feasible)")
     p.set_defaults(func=run)
 
 
 def run(args):
-    from solvers import SOLVERS
-    from studies.table2 import table2
-
-    solvers = [s.strip() for s in args.solvers.split(",") if s.strip()]
-    bad = [s for s in solvers if s not in SOLVERS]
-    if bad or not solvers:
-        raise UsageError(f"unknown solver(s) {', '.join(bad) or '(none given)'}; known: {', '.join(SOLVERS)}")
-    passivity = None if args.no_passivity else _passivity()
-    rows = table2(args.out, solvers, seed=args.seed, progress=not args.no_progress, passivity=passivity,
-                  noise_intensity=args.noise_intensity, baseline_damping=args.baseline_damping)
-    payload = [{k: r[k] for k in ("network", "values", "rms", "J", "solver")} for r in rows]
-    from pathlib import Path
-
-    emit(args, payload, (Path(args.out) / "table2.md").read_text() + f"\nwritten to {args.out}/")
+    solvers = parse_list(args.solvers, known=list(SOLVERS), what="solver(s)")
+    rows = table2(args.out, solvers, seed=args.seed, progress=not args.no_progress,
+                  passivity=not args.no_passivity, point=operating_point_from(args))
+    emit(args, rows, (Path(args.out) / "table2.md").read_text() + f"\nwritten to {args.out}/")
     return 0
-
-
-def _passivity():
-    try:
-        from formulations.passivity import verdict_for_values
-    except ImportError:
-        return None
-    return verdict_for_values
