@@ -50,7 +50,7 @@ SOLVERS: Mapping = _LazySolvers()
 
 
 def get_solver(name: str):
-    """``solve`` function of solver ``name`` (KeyError lists the known names)."""
+    """``solve`` function of solver ``name`` (a SolverInputError lists the known names)."""
     if name not in _MODULES:
         raise SolverInputError(f"unknown solver {name!r}; known: {sorted(_MODULES)}")
     return SOLVERS[name]

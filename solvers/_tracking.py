@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from .errors import SolverInputError
 from .problem import Evaluation
 from .result import Result
 
@@ -21,10 +22,10 @@ BIG = 1e30
 
 
 def merged_options(solver: str, defaults: dict, options: dict) -> dict:
-    """``defaults`` updated by ``options``; an option the solver does not know is a TypeError."""
+    """``defaults`` updated by ``options``; an option the solver does not know is a SolverInputError."""
     unknown = set(options) - set(defaults)
     if unknown:
-        raise TypeError(f"unknown {solver} options: {sorted(unknown)}")
+        raise SolverInputError(f"unknown {solver} options: {sorted(unknown)}")
     return {**defaults, **options}
 
 
@@ -53,7 +54,7 @@ def start_point(problem, x0) -> np.ndarray:
         return 0.5 * (lo + hi)
     x0 = np.asarray(x0, dtype=float).ravel()
     if x0.shape != lo.shape:
-        raise ValueError(f"x0 has shape {x0.shape}, problem dim is {lo.size}")
+        raise SolverInputError(f"x0 has shape {x0.shape}, problem dim is {lo.size}")
     return np.clip(x0, lo, hi)
 
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._tracking import BIG, Tracker, start_point
+from .errors import SolverInputError
 
 DEFAULTS = dict(strategy="best1bin", popsize=15, tol=0.01, mutation=(0.5, 1),
                 recombination=0.7, polish=False, init="latinhypercube")
@@ -50,7 +51,7 @@ def solve(problem, x0=None, budget=None, seed=0, **options):
     opts = {**DEFAULTS, **options}
     for k in ("maxiter", "constraints", "rng", "seed", "x0", "callback", "bounds"):
         if k in opts:
-            raise TypeError(f"de option {k!r} is set by the wrapper")
+            raise SolverInputError(f"de option {k!r} is set by the wrapper")
     d, m = problem.dim, problem.n_constraints
     budget = int(budget) if budget is not None else 1000 * d
     # memo holds a whole population, since SciPy asks for g of all trials first

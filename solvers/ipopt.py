@@ -29,6 +29,7 @@ import time
 import numpy as np
 
 from ._tracking import start_point
+from .errors import SolverInputError
 from .problem import solver_cache
 from .result import Result
 
@@ -47,7 +48,7 @@ def _nlpsol(problem, ipopt_opts: dict, expand: bool):
     t0 = time.perf_counter()
     nlp = problem.casadi_nlp()
     if nlp is None:
-        raise ValueError(f"problem {problem.name!r} has no casadi_nlp(); IPOPT needs one")
+        raise SolverInputError(f"problem {problem.name!r} has no casadi_nlp(); IPOPT needs one")
     xs, f, g = nlp
     spec = {"x": xs, "f": f}
     if problem.n_constraints:

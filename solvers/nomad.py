@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._tracking import Tracker, eval_budget, start_point
+from .errors import SolverInputError
 
 DEFAULTS = {"constraints": "PB", "x0_tries": 16, "params": (), "DIRECTION_TYPE": "ORTHO 2N"}
 
@@ -65,9 +66,9 @@ def solve(problem, x0=None, budget=None, seed=0, **options):
     nomad_kw = {k: v for k, v in opts.items() if k.isupper()}
     unknown = set(opts) - set(DEFAULTS) - set(nomad_kw)  # NOMAD names are upper case
     if unknown:
-        raise TypeError(f"unknown nomad options: {sorted(unknown)}")
+        raise SolverInputError(f"unknown nomad options: {sorted(unknown)}")
     if opts["constraints"] not in ("PB", "EB"):
-        raise ValueError("constraints must be 'PB' or 'EB'")
+        raise SolverInputError("constraints must be 'PB' or 'EB'")
     budget = eval_budget(problem, budget)
     m = problem.n_constraints
     # memo: NOMAD re-asks for x0, which the start check already evaluated

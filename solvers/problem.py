@@ -28,6 +28,8 @@ import weakref
 
 import numpy as np
 
+from .errors import SolverInputError
+
 __all__ = [
     "Evaluation",
     "EvalCounter",
@@ -136,7 +138,7 @@ class BaseProblem(ABC):
         self.lower = np.asarray(lower, dtype=float).ravel().copy()
         self.upper = np.asarray(upper, dtype=float).ravel().copy()
         if self.lower.shape != self.upper.shape or np.any(self.lower >= self.upper):
-            raise ValueError("need lower < upper, same shapes")
+            raise SolverInputError("need lower < upper, same shapes")
         self.n_constraints = int(n_constraints)
         self.counter = EvalCounter()
         self.transient: dict = {}
@@ -243,7 +245,7 @@ class FunctionProblem(BaseProblem):
                  name: str = "function") -> None:
         super().__init__(name, lower, upper, n_constraints)
         if (constraints is None) != (self.n_constraints == 0):
-            raise ValueError("give constraints iff n_constraints > 0")
+            raise SolverInputError("give constraints iff n_constraints > 0")
         self.fun, self.constraints, self.defined = fun, constraints, defined
         self.grad_fun, self.casadi_builder = gradient, casadi
 

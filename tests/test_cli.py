@@ -92,3 +92,77 @@ def test_every_command_has_help(capsys):
             main([name, "--help"])
         assert exc.value.code == 0
     capsys.readouterr()
+
+
+def _one_line_error(capsys, argv) -> str:
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    err = captured.err.strip().splitlines()
+    assert captured.out == "" and len(err) == 1 and err[0].startswith("hmdv evaluate: error:")
+    return err[0]
+
+
+@pytest.mark.parametrize("values, named", [
+    ("L1=1e-3,L2=1e-3,C1=0.1,C2=0.1", "R"),                       # missing: no silent Table 2 value
+    ("L1=1e-3,L2=1e-3,C1=0.1,C2=0.1,R=1,R=2", "R"),               # repeated: neither value is kept
+    ("L1=1e-3,L2=1e-3,C1=0.1,C2=0.1,R=1,L3=1", "L3"),             # unknown
+])
+def test_evaluate_needs_every_element_exactly_once(capsys, values, named):
+    line = _one_line_error(capsys, ["evaluate", "--network", "Z7", "--values", values])
+    assert named in line.split("error:", 1)[1]
+
+
+def test_evaluate_without_values_asks_for_them(capsys):
+    line = _one_line_error(capsys, ["evaluate", "--network", "Z7"])
+    assert "--paper-values" in line
+
+
+def test_evaluate_paper_values_only_by_name(capsys):
+    from formulations.paper.data import TABLE2_SI
+
+    out = run_json(capsys, "evaluate", "--network", "Z7", "--paper-values")
+    assert out["values"] == TABLE2_SI["Z7"]
+    expected = evaluate(QuarterCar(resolve("Z7")), TABLE2_SI["Z7"])
+    assert out["stable"] is True and out["rms"]["BA"] == pytest.approx(expected.BA, rel=1e-12)
+    _one_line_error(capsys, ["evaluate", "--netlist", "a-c:R c-b:L", "--paper-values"])
+    _one_line_error(capsys, ["evaluate", "--passive", "--paper-values"])
+
+
+def test_evaluate_passive_damping_defaults_to_the_baseline_of_the_point(capsys):
+    out = run_json(capsys, "evaluate", "--passive", "--baseline-damping", "1234.5")
+    assert out["values"] == {"c": 1234.5}
+
+
+def test_a_bug_in_a_command_is_not_reported_as_bad_input(monkeypatch, capsys):
+    """A bug propagates out of main() with its traceback (the hmdv script then exits 1); only the
+    project's own input errors become one line and exit 2."""
+    import studies.commands.evaluate as command
+
+    for bug in (KeyError("BA"), ValueError("a bug, not the user's input")):
+        def broken(*a, **k):
+            raise bug
+        monkeypatch.setattr(command, "evaluate", broken)
+        with pytest.raises(type(bug)):
+            main(["evaluate", "--network", "Z7", "--paper-values"])
+    assert capsys.readouterr().err == ""
+
+
+def test_optimize_out_is_a_directory(tmp_path, capsys):
+    assert main(["optimize", "--network", "Z7", "--out", str(tmp_path / "o"), "--json"]) == 0
+    shown = json.loads(capsys.readouterr().out)
+    full = json.loads((tmp_path / "o" / "optimize.json").read_text())
+    assert {k: full[k] for k in shown} == shown
+    assert full["operating_point"]["speed_m_s"] == 20.0 and full["speed_m_s"] == 20.0
+
+
+def test_dumps_nulls_inf_and_nan_and_never_truncates():
+    import math
+
+    import numpy as np
+
+    from studies.options import dumps
+
+    long = "x" * 10000
+    text = dumps({"a": math.inf, "b": [float("nan"), np.float64(-np.inf), np.array([1.0, np.nan])], "c": long})
+    assert json.loads(text) == {"a": None, "b": [None, None, [1.0, None]], "c": long}
+    assert "Infinity" not in text and "NaN" not in text

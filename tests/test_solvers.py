@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from solvers import SOLVERS, Evaluation, FunctionProblem, Problem, Result, get_solver
+from solvers.errors import SolverInputError
 from solvers.pattern import hooke_jeeves
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -164,7 +165,7 @@ def test_result_to_dict_json_round_trip():
 
 def test_registry_lazy_and_independent_of_models():
     assert set(SOLVERS) == {"pattern", "ipopt", "multistart", "nomad", "pymoo-ps", "de"}
-    with pytest.raises(KeyError):
+    with pytest.raises(SolverInputError):
         get_solver("nope")
     code = ("import sys, solvers; print(sorted(m for m in ('casadi', 'pymoo', 'PyNomad', "
             "'distributed', 'formulations', 'studies') if m in sys.modules))")
