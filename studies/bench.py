@@ -5,6 +5,7 @@ import statistics
 from pathlib import Path
 
 import numpy as np
+from tqdm import tqdm
 
 from formulations.operating_point import OperatingPoint
 
@@ -47,7 +48,7 @@ def run_all(networks, solvers, seeds: int, out_dir, scheduler=None, budgets=None
 
 
 def _client(scheduler):
-    from distributed import Client, LocalCluster
+    from distributed import Client, LocalCluster  # heavy, and only multistart needs it
 
     if scheduler:
         return Client(scheduler)
@@ -55,8 +56,6 @@ def _client(scheduler):
 
 
 def _progress(total, enabled):
-    from tqdm import tqdm
-
     return tqdm(total=total, disable=not enabled, desc="bench", unit="run", leave=False)
 
 
@@ -108,7 +107,7 @@ def summary(records) -> dict:
 
 def profiles(records, out_dir) -> dict:
     """Moré-Wild data profiles and Dolan-Moré performance profiles (evaluations) as PNG files."""
-    import matplotlib
+    import matplotlib  # heavy: only the profiles need it
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -1,4 +1,4 @@
-"""The ``hmdv`` command-line tool.
+"""hmdv: the command-line tool of the bridge-network suspension study.
 
 Each sub-command lives in its own module under :mod:`studies.commands` and exposes
 ``register(subparsers)``. Errors a user can cause end in one line on stderr and exit

@@ -48,6 +48,14 @@ def test_evaluate_reports_an_undamped_loop_as_not_stable(capsys):
     ["evaluate", "--passive", "--damping", "-5"],
     ["optimize", "--network", "Z7", "--budget", "0"],
     ["bench", "--networks", "Z7", "--solvers", "nosuch"],
+    ["bench", "--networks", "Z7,Z7", "--solvers", "ipopt"],
+    ["bench", "--networks", "Z7", "--seeds", "0"],
+    ["table2", "--solvers", "ipopt,nosuch"],
+    ["optimize", "--network", "Z7", "--seed", "-1"],
+    ["optimize", "--network", "Z7", "--out"],
+    ["evaluate", "--network", "Z7", "--paper-values", "--values", "R=1"],
+    ["bench-eval", "--network", "Z7", "--values", "R=1"],
+    ["bench-eval", "--repeat", "0"],
 ])
 def test_bad_input_is_one_line_and_exit_2(capsys, argv):
     try:
@@ -166,3 +174,12 @@ def test_dumps_nulls_inf_and_nan_and_never_truncates():
     text = dumps({"a": math.inf, "b": [float("nan"), np.float64(-np.inf), np.array([1.0, np.nan])], "c": long})
     assert json.loads(text) == {"a": None, "b": [None, None, [1.0, None]], "c": long}
     assert "Infinity" not in text and "NaN" not in text
+
+
+def test_every_option_of_the_core_commands_has_help():
+    from studies.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    for name in ("evaluate", "networks", "bench-eval", "calibrate", "optimize", "table2", "bench"):
+        for action in sub.choices[name]._actions:
+            assert action.help, (name, action.option_strings)
