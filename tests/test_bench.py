@@ -1,7 +1,6 @@
 """The bench and Table 2 studies: resuming, success rates, table contents."""
 import json
 
-import pytest
 
 import studies.bench as bench
 from formulations.operating_point import OperatingPoint
