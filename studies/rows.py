@@ -3,10 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-
-def _verdict_dict(v):
-    # until the typed Verdict lands: check_netlist returns a dict today, a Verdict with to_dict() soon
-    return v.to_dict() if hasattr(v, "to_dict") else v
+from formulations.passivity import Verdict
 
 
 @dataclass(frozen=True)
@@ -44,18 +41,18 @@ class Table2Row:
     baseline_rms: dict | None = None
     netlist: str | None = None
     bounds: dict = field(default_factory=dict)
-    passivity: object = None
+    passivity: Verdict | None = None
     paper_values: dict | None = None
     paper_rms: dict | None = None
     paper_values_in_model: PaperEvaluation | None = None
 
     @property
     def positive_real(self) -> bool | None:
-        return None if self.passivity is None else _verdict_dict(self.passivity)["positive_real"]
+        return None if self.passivity is None else self.passivity.positive_real
 
     def passivity_dict(self) -> dict | None:
         """The positive-real verdict as its JSON dict (``None`` if not checked)."""
-        return None if self.passivity is None else _verdict_dict(self.passivity)
+        return None if self.passivity is None else self.passivity.to_dict()
 
     def to_dict(self) -> dict:
         return {"network": self.network, "netlist": self.netlist, "solver": self.solver,

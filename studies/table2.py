@@ -194,17 +194,20 @@ def markdown(rows, star=None) -> str:
                   "| network | positive real | strictly | min Re Y(jw) (S) | at w (rad/s) | KYP status | KYP margin | "
                   "methods agree |", "|---|---|---|---|---|---|---|---|"]
         for r in rows:
-            p = r.passivity_dict()
-            if p:
-                alg, kyp = p["methods"]["algebraic"], p["methods"]["kyp"]
-                lines.append(f"| {r.network} | {'yes' if p['positive_real'] else 'NO'} | "
-                             f"{'yes' if p.get('strictly') else 'no'} | {alg.get('min_even_poly', float('nan')):.4g} | "
-                             f"{alg.get('at_omega', float('nan')):.4g} | {kyp.get('status')} | "
-                             f"{kyp.get('margin', float('nan')):.2g} | {'yes' if p.get('agree') else 'NO: ' + p['reason']} |")
+            v = r.passivity
+            if v is not None:
+                lines.append(f"| {r.network} | {'yes' if v.positive_real else 'NO'} | "
+                             f"{'yes' if v.strictly else 'no'} | {_num(v.algebraic.min_even_poly, '.4g')} | "
+                             f"{_num(v.algebraic.at_omega, '.4g')} | {v.kyp.status} | "
+                             f"{_num(v.kyp.margin, '.2g')} | {'yes' if v.agree else 'NO: ' + v.reason} |")
         lines += ["", "min Re Y is exact (Sturm sequences on the even polynomial); the KYP margin is min Re Y over the "
                   "peak |Y| of the part left after splitting off poles on the axis, so networks that touch Re Y = 0 "
                   "show a margin of about 0."]
     return "\n".join(lines) + "\n"
+
+
+def _num(x, fmt: str) -> str:
+    return "-" if x is None else format(x, fmt)
 
 
 def _write_csv(path, rows):
