@@ -343,6 +343,7 @@ def test_multistart_sync():
     assert r.n_evals == p.counter.n_evals and r.info["cluster_startup_s"] == 0.0
 
 
+@pytest.mark.dask
 def test_multistart_local_cluster_and_reused_client():
     from distributed import Client, LocalCluster
 
