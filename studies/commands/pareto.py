@@ -2,11 +2,14 @@
 from __future__ import annotations
 
 import hashlib
-import math
+import sys
 
-from solvers.result import jsonable
-from studies.options import emit
-from studies.options import add_road_args
+from tqdm import tqdm
+
+from formulations.problems.pareto import pareto_problem
+from studies import pareto as P
+from studies.options import (UsageError, add_network_args, add_operating_point_args, emit, int_at_least,
+                             network_from, operating_point_from)
 
 
 def register(sub):
@@ -17,18 +20,19 @@ def register(sub):
                     "BA <= eps) solved by IPOPT with exact derivatives, warm-started along the front and protected "
                     "by multi-start solves on Dask; the conventional front (sweeping c) exactly in 1-D. Writes "
                     "CSV, JSON, a summary and a PNG plot to --out.")
-    group = p.add_mutually_exclusive_group(required=True)
-    group.add_argument("--network", metavar="NAME", help="preset bridge network Z1..Z9")
-    group.add_argument("--netlist", metavar="TEXT", help='netlist, e.g. "a-c:C1 a-d:R c-b:L1 d-b:C2 c-d:L2"')
-    group.add_argument("--passive", action="store_true", help="the conventional suspension alone (sweeping c)")
+    group = add_network_args(p, passive=True)
     group.add_argument("--all", action="store_true", help="all nine presets and the conventional front in one figure")
-    p.add_argument("--points", default="30", metavar="N", help="eps values per front (default 30)")
-    add_road_args(p)
-    p.add_argument("--starts", default="2", metavar="K", help="multi-start IPOPT solves per point (default 2)")
-    p.add_argument("--seed", default="0", metavar="S", help="seed of the Sobol starts and of NSGA-II (default 0)")
+    d = P.DEFAULTS
+    p.add_argument("--points", type=int_at_least(2), default=d["points"], metavar="N",
+                   help=f"eps values per front (default {d['points']})")
+    add_operating_point_args(p)
+    p.add_argument("--starts", type=int_at_least(0), default=d["n_starts"], metavar="K",
+                   help=f"multi-start IPOPT solves per point (default {d['n_starts']})")
+    p.add_argument("--seed", type=int_at_least(0), default=d["seed"], metavar="S",
+                   help=f"seed of the Sobol starts and of NSGA-II (default {d['seed']})")
     p.add_argument("--peer", action="store_true",
                    help="also run pymoo NSGA-II (population = --points) on the same problem and compare hypervolumes")
-    p.add_argument("--peer-evals", default=None, metavar="N",
+    p.add_argument("--peer-evals", type=int_at_least(1), default=None, metavar="N",
                    help="NSGA-II evaluations (default: 10 x the evaluations the IPOPT front used)")
     p.add_argument("--scheduler", default=None, metavar="ADDR",
                    help="Dask scheduler tcp://HOST:PORT, or 'sync' for no Dask (default: a local 2-worker cluster)")
@@ -36,16 +40,6 @@ def register(sub):
     p.add_argument("--no-progress", action="store_true", help="no progress bars on stderr")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
-
-
-def _int(text, name, low):
-    try:
-        value = int(text)
-    except (TypeError, ValueError):
-        raise ValueError(f"--{name} must be an integer, got {text!r}") from None
-    if value < low:
-        raise ValueError(f"--{name} must be >= {low}, got {value}")
-    return value
 
 
 def _stem(args) -> str:
@@ -57,81 +51,65 @@ def _stem(args) -> str:
 
 
 def run(args):
-    from studies import pareto as P
-
-    points = _int(args.points, "points", 2)
-    starts = _int(args.starts, "starts", 0)
-    seed = _int(args.seed, "seed", 0)
-    peer_evals = _int(args.peer_evals, "peer-evals", 1) if args.peer_evals is not None else None
     if args.peer and (args.passive or args.all):
-        raise ValueError("--peer needs --network or --netlist")
-    if args.network and args.network not in P.PRESETS:
-        raise ValueError(f"unknown preset {args.network!r}; known: {', '.join(P.PRESETS)} (or use --netlist)")
+        raise UsageError("--peer needs --network or --netlist")
+    point = operating_point_from(args)
     progress = not args.no_progress
-    common = dict(points=points, speed=args.speed, noise_intensity=args.noise_intensity,
-                  baseline_damping=args.baseline_damping, n_starts=starts, seed=seed, progress=progress,
+    common = dict(points=args.points, point=point, n_starts=args.starts, seed=args.seed, progress=progress,
                   scheduler=args.scheduler)
     if args.all:
         run_ = P.run_fronts(P.NETWORKS, **common)
-        summary = P.all_fronts(args.out, run=run_, speed=args.speed, points=points)
+        summary = P.all_fronts(args.out, run=run_, points=args.points)
         payload = {"network": "all",
-                   "points": [_public(p) for f in run_["fronts"].values() for p in f["points"]],
+                   "points": [_public(p) for f in run_.fronts.values() for p in f.points],
                    "hypervolume": summary["hypervolume"], "reference_point": list(P.REFERENCE_POINT),
-                   "fronts": {k: _front_summary(f) for k, f in run_["fronts"].items()},
-                   "files": summary["files"], "wall_s": run_["wall_s"]}
-        emit(args, jsonable(payload), summary["markdown"] + f"\n\nwritten: {', '.join(summary['files'].values())}")
+                   "fronts": {k: _front_summary(f) for k, f in run_.fronts.items()},
+                   "files": summary["files"], "wall_s": run_.wall_s, "operating_point": point}
+        emit(args, payload, summary["markdown"] + f"\n\nwritten: {', '.join(summary['files'].values())}")
         return 0
 
-    network = None if args.passive else (args.network or args.netlist)
+    network = network_from(args)
     run_ = P.run_fronts([] if network is None else [network], **common)
     label = "Z0" if network is None else network
-    front = run_["fronts"][label]
+    front = run_.fronts[label]
     peer = None
     if args.peer:
-        from formulations.problems.pareto import pareto_problem
-
-        n_evals = peer_evals or 10 * max(1, front["evaluations"]["total"])
-        from tqdm import tqdm
-        import sys
-
+        n_evals = args.peer_evals or 10 * max(1, front.evaluations.total)
         with tqdm(total=n_evals, desc="nsga2", unit="eval", file=sys.stderr, disable=not progress,
                   leave=False) as bar:
-            g = P.nsga2_front(pareto_problem(network, args.speed, args.noise_intensity, args.baseline_damping),
-                              n_evals, pop_size=points, seed=seed, progress=bar)
-        run_["fronts"][f"{label} NSGA-II"] = g
-        peer = {"method": "nsga2", "hypervolume": g["hypervolume"], "evaluations": g["evaluations"],
-                "points": len(g["points"]), "wall_s": g["wall_s"], "pop_size": points,
-                "ipopt_hypervolume": front["hypervolume"], "ipopt_evaluations": front["evaluations"],
-                "evaluation_ratio": front["evaluations"]["total"] / max(1, g["evaluations"]["total"])}
+            g = P.nsga2_front(pareto_problem(network, point), n_evals, pop_size=args.points, seed=args.seed,
+                              progress=bar)
+        run_ = run_.with_front(f"{label} NSGA-II", g)
+        peer = {"method": "nsga2", "hypervolume": g.hypervolume, "evaluations": g.evaluations,
+                "points": len(g.points), "wall_s": g.wall_s, "pop_size": args.points,
+                "ipopt_hypervolume": front.hypervolume, "ipopt_evaluations": front.evaluations,
+                "evaluation_ratio": front.evaluations.total / max(1, g.evaluations.total)}
     files = P.write_outputs(args.out, run_, _stem(args))
-    payload = {"network": label, "netlist": front.get("netlist"),
-               "points": [_public(p) for p in front["points"]],
-               "hypervolume": front["hypervolume"], "reference_point": list(P.REFERENCE_POINT),
-               "paper_point": _public(front["paper_point"]) if front.get("paper_point") else None,
-               "dominance": front.get("dominance"), "evaluations": front["evaluations"], "wall_s": front["wall_s"],
-               "conventional": _front_summary(run_["fronts"]["Z0"]), "infeasible": front.get("infeasible"),
-               "peer": peer, "files": files}
-    text = P.markdown({**run_, "fronts": {k: v for k, v in run_["fronts"].items() if "NSGA" not in k}})
+    payload = {"network": label, "netlist": front.netlist,
+               "points": [_public(p) for p in front.points],
+               "hypervolume": front.hypervolume, "reference_point": list(P.REFERENCE_POINT),
+               "paper_point": None if front.paper_point is None else _public(front.paper_point),
+               "dominance": front.dominance, "evaluations": front.evaluations, "wall_s": front.wall_s,
+               "conventional": _front_summary(run_.fronts["Z0"]), "infeasible": front.infeasible,
+               "peer": peer, "files": files, "operating_point": point}
+    text = P.markdown(run_.without(k for k in run_.fronts if "NSGA" in k))
     if peer:
-        text += (f"\n\nNSGA-II peer: hypervolume {peer['hypervolume']:.5f} with {peer['evaluations']['total']} "
-                 f"evaluations ({peer['wall_s']:.1f} s) against IPOPT {peer['ipopt_hypervolume']:.5f} with "
-                 f"{peer['ipopt_evaluations']['total']} (f, gradient and Hessian calls; ratio "
-                 f"{peer['evaluation_ratio']:.3f})")
-    emit(args, jsonable(payload), text + f"\n\nwritten: {', '.join(files.values())}")
+        text += (f"\n\nNSGA-II peer: hypervolume {g.hypervolume:.5f} with {g.evaluations.total} "
+                 f"evaluations ({g.wall_s:.1f} s) against IPOPT {front.hypervolume:.5f} with "
+                 f"{front.evaluations.total} (f, gradient and Hessian calls; ratio {peer['evaluation_ratio']:.3f})")
+    emit(args, payload, text + f"\n\nwritten: {', '.join(files.values())}")
     return 0
 
 
-def _public(p: dict) -> dict:
+def _public(p: P.FrontPoint) -> dict:
     """A point for --json: values (SI), rms, feasible first, then everything else but x."""
-    out = {"values": p["values"], "rms": p["rms"], "feasible": p["feasible"]}
-    out.update({k: v for k, v in p.items() if k not in out and k != "x"})
-    for k, v in list(out.items()):
-        if isinstance(v, float) and not math.isfinite(v):
-            out[k] = None
+    d = p.to_dict()
+    out = {"values": d["values"], "rms": d["rms"], "feasible": d["feasible"]}
+    out.update({k: v for k, v in d.items() if k not in out and k != "x"})
     return out
 
 
-def _front_summary(f: dict) -> dict:
-    return {"method": f["method"], "points": len(f["points"]), "hypervolume": f["hypervolume"],
-            "evaluations": f["evaluations"], "wall_s": f["wall_s"], "dominance": f.get("dominance"),
-            "infeasible": f.get("infeasible")}
+def _front_summary(f: P.Front) -> dict:
+    return {"method": f.method, "points": len(f.points), "hypervolume": f.hypervolume,
+            "evaluations": f.evaluations, "wall_s": f.wall_s, "dominance": f.dominance,
+            "infeasible": f.infeasible}

@@ -4,12 +4,17 @@ The problems are :mod:`formulations.problems.pareto`; this package puts them beh
 interface (:class:`ScalarisedProblem`, like :class:`studies.problems.SuspensionProblem`)
 and computes the fronts.
 
-Modules: :mod:`~studies.pareto.settings` (defaults, tolerances), :mod:`~studies.pareto.adapter`
-(solver interface, budgets, provenance), :mod:`~studies.pareto.protection` (Dask multi-start),
-:mod:`~studies.pareto.front` (eps grid, points, the front dict), :mod:`~studies.pareto.network`,
-:mod:`~studies.pareto.passive`, :mod:`~studies.pareto.quality`, :mod:`~studies.pareto.nsga2`,
-:mod:`~studies.pareto.output` and :mod:`~studies.pareto.run` (drivers). Every name is
-re-exported here.
+Modules: :mod:`~studies.pareto.settings` (defaults, tolerances), :mod:`~studies.pareto.results`
+(the typed results: :class:`Front`, :class:`FrontPoint`, :class:`Dominance`, :class:`FrontSet`,
+with ``to_dict()`` for JSON and CSV), :mod:`~studies.pareto.adapter` (solver interface, budgets,
+provenance), :mod:`~studies.pareto.protection` (Dask multi-start), :mod:`~studies.pareto.front`
+(eps grid, points, building a :class:`Front`), :mod:`~studies.pareto.network`,
+:mod:`~studies.pareto.curve` (the exact 1-D conventional problem), :mod:`~studies.pareto.passive`,
+:mod:`~studies.pareto.quality`, :mod:`~studies.pareto.dominance`, :mod:`~studies.pareto.nsga2`,
+:mod:`~studies.pareto.output` and :mod:`~studies.pareto.run` (drivers). The public names are
+re-exported here. Every driver takes one
+:class:`~formulations.operating_point.OperatingPoint` (``point``; None is
+:meth:`OperatingPoint.at() <formulations.operating_point.OperatingPoint.at>`).
 
 Networks (epsilon-constraint, :func:`network_front`)
 ----------------------------------------------------
@@ -66,32 +71,35 @@ unstable points infeasible; its evaluation budget is reported beside the IPOPT o
 """
 from __future__ import annotations
 
-from formulations.paper.presets import PRESETS
-
-from .adapter import Budget, ScalarisedProblem, _ipopt, provenance
-from .front import _finish, _point, eps_grid
-from .network import _best, _hints, network_front
+from .adapter import Budget, ScalarisedProblem, ipopt_solve, provenance
+from .curve import PassiveCurve
+from .dominance import dominance
+from .front import eps_grid, finish, make_point
+from .network import network_front
 from .nsga2 import nsga2_front
 from .output import PROVENANCE_FIELDS, markdown, plot, summary_rows, write_csv, write_outputs
-from .passive import PassiveCurve, passive_front
-from .protection import _Protector, _sobol, dask_client, protect_task
-from .quality import dominance, front_ratios, hypervolume, is_monotone
-from .run import _bar, _preset_hints, all_fronts, analyse, compute_front, run_fronts
+from .passive import passive_front
+from .protection import Protector, dask_client, protect_task, sobol
+from .quality import front_ratios, hypervolume, is_monotone
+from .results import AtBAPas, Dominance, Evaluations, Front, FrontPoint, FrontSet, PointMark
+from .run import all_fronts, analyse, compute_front, preset_hints, run_fronts
 from .settings import (DEFAULTS, DOMINANCE_RTOL, IPOPT_OPTIONS, NETWORKS, PASSIVE_GRID, PRINTED, REFERENCE_POINT,
                        REPAIR_RTOL)
 
 __all__ = [
     # settings
-    "DEFAULTS", "DOMINANCE_RTOL", "IPOPT_OPTIONS", "NETWORKS", "PASSIVE_GRID", "PRINTED", "PRESETS",
-    "REFERENCE_POINT", "REPAIR_RTOL",
+    "DEFAULTS", "DOMINANCE_RTOL", "IPOPT_OPTIONS", "NETWORKS", "PASSIVE_GRID", "PRINTED", "REFERENCE_POINT",
+    "REPAIR_RTOL",
+    # typed results
+    "AtBAPas", "Dominance", "Evaluations", "Front", "FrontPoint", "FrontSet", "PointMark",
     # adapter, protection
-    "Budget", "ScalarisedProblem", "provenance", "dask_client", "protect_task",
+    "Budget", "ScalarisedProblem", "ipopt_solve", "provenance", "Protector", "dask_client", "protect_task", "sobol",
     # fronts
-    "eps_grid", "network_front", "PassiveCurve", "passive_front", "nsga2_front",
+    "eps_grid", "finish", "make_point", "network_front", "PassiveCurve", "passive_front", "nsga2_front",
     # quality
     "dominance", "front_ratios", "hypervolume", "is_monotone",
     # outputs
     "PROVENANCE_FIELDS", "markdown", "plot", "summary_rows", "write_csv", "write_outputs",
     # drivers
-    "all_fronts", "analyse", "compute_front", "run_fronts",
+    "all_fronts", "analyse", "compute_front", "preset_hints", "run_fronts",
 ]

@@ -7,6 +7,7 @@ from formulations.problems.pareto import ParetoProblem
 from solvers import SOLVERS, Result
 
 from ..problems import SuspensionProblem
+from .results import Evaluations
 from .settings import IPOPT_OPTIONS
 
 
@@ -19,7 +20,7 @@ class ScalarisedProblem(SuspensionProblem):
 
 
 def provenance(pp: ParetoProblem) -> dict:
-    """network, netlist, speed, noise intensity, baseline damping (and motor constant)."""
+    """network, netlist, speed, noise intensity, baseline damping, motor constant and the whole operating point."""
     return SuspensionProblem(pp.label, pp.table2).provenance()
 
 
@@ -36,12 +37,11 @@ class Budget:
         self.n_hess += int(r.info.get("n_call_nlp_hess_l", 0))
         return r
 
-    def as_dict(self) -> dict:
-        return {"solves": self.solves, "n_evals": self.n_evals, "n_grad_evals": self.n_grad_evals,
-                "n_hess_evals": self.n_hess, "total": self.n_evals + self.n_grad_evals + self.n_hess}
+    def spent(self) -> Evaluations:
+        return Evaluations(self.solves, self.n_evals, self.n_grad_evals, self.n_hess)
 
 
-def _ipopt(problem, x0, budget, seed=0) -> Result:
+def ipopt_solve(problem, x0, budget, seed=0) -> Result:
     """One IPOPT solve; a solver exception becomes a failed Result (one bad start must not stop a front)."""
     try:
         return SOLVERS["ipopt"](problem, x0=x0, budget=budget, seed=seed, **IPOPT_OPTIONS)

@@ -1,15 +1,17 @@
-"""Pieces shared by every front: eps placement, points re-evaluated by formulations, the front dict."""
+"""Pieces shared by every front: eps placement, points re-evaluated by formulations, the :class:`Front`."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
-from formulations.problems.pareto import ParetoProblem, nondominated
 from formulations.model.quartercar import OUTPUTS
+from formulations.problems.pareto import ParetoProblem, nondominated
 
-from .adapter import Budget, provenance
+from .adapter import provenance
 from .quality import front_ratios, hypervolume
+from .results import Evaluations, Front, FrontPoint
 from .settings import REFERENCE_POINT
 
 
@@ -36,44 +38,38 @@ def eps_grid(pilot_ba, pilot_dtl, n: int, snap_to: float | None = None) -> np.nd
     return grid
 
 
-def _point(pp: ParetoProblem, x, eps, status, solver, seed, origin) -> dict:
+def make_point(pp: ParetoProblem, x, eps, status, solver, seed, origin) -> FrontPoint:
     """A front point, re-evaluated through formulations (the arbiter), with provenance."""
     x = np.clip(np.asarray(x, dtype=float), pp.lower, pp.upper)
     rms = pp.rms(x)
     feasible = rms is not None and pp.feasible(x)
-    ratios = pp.ratios(rms) if rms is not None else None
-    return {**provenance(pp), "solver": solver, "seed": seed, "origin": origin,
-            "eps_BA": None if eps is None else float(eps), "x": x.tolist(), "values": pp.values(x),
-            "rms": None if rms is None else {k: float(rms[k]) for k in OUTPUTS},
-            "ratios": ratios, "feasible": bool(feasible), "status": status, "paper_problem": False}
+    return FrontPoint(provenance=provenance(pp), solver=solver, seed=seed, origin=origin,
+                      eps_BA=None if eps is None else float(eps), x=tuple(x.tolist()), values=pp.values(x),
+                      rms=None if rms is None else {k: float(rms[k]) for k in OUTPUTS},
+                      ratios=pp.ratios(rms) if rms is not None else None, feasible=bool(feasible), status=status)
 
 
-def _finish(pp, points, paper_eps, method, budget, wall_s, extra=None) -> dict:
-    """Front dict: feasible, non-dominated points sorted by BA; the eps = BA_pas point marked."""
-    feas = [p for p in points if p["feasible"]]
-    rejected = len(points) - len(feas)
+def finish(pp: ParetoProblem, points, paper_eps, method: str, evaluations: Evaluations, wall_s: float,
+           **extra) -> Front:
+    """The :class:`Front`: feasible, non-dominated points sorted by BA; the eps = BA_pas point marked.
+
+    ``extra`` are the method's own fields of :class:`Front` (``settings``, ``eps_grid``, ...).
+    """
+    feas = [p for p in points if p.feasible]
     if feas:
-        objs = np.array([[p["rms"]["BA"], p["rms"]["DTL"]] for p in feas])
-        mask = nondominated(objs)
-        kept = sorted((p for p, m in zip(feas, mask) if m), key=lambda p: p["rms"]["BA"])
+        mask = nondominated(np.array([[p.ba, p.dtl] for p in feas]))
+        kept = sorted((p for p, m in zip(feas, mask) if m), key=lambda p: p.ba)
     else:
         kept = []
     paper_point = None
     if paper_eps is not None:
-        cands = [p for p in feas if p["eps_BA"] is not None and math.isclose(p["eps_BA"], paper_eps, rel_tol=1e-12)]
+        cands = [p for p in feas if p.eps_BA is not None and math.isclose(p.eps_BA, paper_eps, rel_tol=1e-12)]
         if cands:
-            paper_point = dict(min(cands, key=lambda p: p["rms"]["DTL"]))
-            base = pp.baseline()
-            paper_point["meets_table2_problem"] = bool(paper_point["rms"]["DTL"] <= base["DTL"])
-            for p in kept:
-                if p["x"] == paper_point["x"]:
-                    p["paper_problem"] = True
-            paper_point["paper_problem"] = True
-    out = {**provenance(pp), "label": pp.label, "method": method, "names": list(pp.names),
-           "baseline_rms": {k: float(v) for k, v in pp.baseline().items()},
-           "points": kept, "n_dominated": len(feas) - len(kept), "n_infeasible": rejected,
-           "paper_point": paper_point, "evaluations": budget.as_dict() if isinstance(budget, Budget) else budget,
-           "wall_s": wall_s, "hypervolume": hypervolume(front_ratios(kept)), "reference_point": list(REFERENCE_POINT)}
-    if extra:
-        out.update(extra)
-    return out
+            best = min(cands, key=lambda p: p.dtl)
+            paper_point = replace(best, paper_problem=True, meets_table2_problem=bool(best.dtl <= pp.baseline()["DTL"]))
+            kept = [replace(p, paper_problem=True) if p.x == best.x else p for p in kept]
+    return Front(label=pp.label, method=method, names=tuple(pp.names), provenance=provenance(pp),
+                 baseline_rms={k: float(v) for k, v in pp.baseline().items()}, points=tuple(kept),
+                 n_dominated=len(feas) - len(kept), n_infeasible=len(points) - len(feas), paper_point=paper_point,
+                 evaluations=evaluations, wall_s=wall_s, hypervolume=hypervolume(front_ratios(kept)),
+                 reference_point=tuple(REFERENCE_POINT), **extra)

@@ -8,13 +8,15 @@ import numpy as np
 from formulations.problems.pareto import OBJECTIVES, ParetoProblem, damper_paths, nondominated
 from solvers import Result
 
-from .adapter import Budget, ScalarisedProblem, _ipopt
-from .front import _finish, _point, eps_grid
-from .protection import _Protector, _sobol
+from .adapter import Budget, ScalarisedProblem, ipopt_solve
+from .front import eps_grid, finish, make_point
+from .protection import Protector, sobol
+from .results import Front
 from .settings import DEFAULTS, IPOPT_OPTIONS, REPAIR_RTOL
 
 
 def _hints(pp: ParetoProblem, hints) -> list[np.ndarray]:
+    """The hints that fit the problem, clipped to its box."""
     out = []
     for h in hints or ():
         h = np.clip(np.asarray(h, dtype=float).ravel(), pp.lower, pp.upper)
@@ -31,7 +33,7 @@ def _best(results) -> Result | None:
 def network_front(pp: ParetoProblem, points: int = DEFAULTS["points"], client=None,
                   n_starts: int = DEFAULTS["n_starts"], anchor_starts: int = DEFAULTS["anchor_starts"],
                   budget: int = DEFAULTS["budget"], seed: int = DEFAULTS["seed"], pilot: int | None = None,
-                  hints=None, progress=None) -> dict:
+                  hints=None, progress=None) -> Front:
     """The epsilon-constraint front of one network (see :mod:`studies.pareto`).
 
     Parameters
@@ -60,14 +62,14 @@ def network_front(pp: ParetoProblem, points: int = DEFAULTS["points"], client=No
     t0 = time.perf_counter()
     label, spent = pp.label, Budget()
     tick = (lambda n=1: progress.update(n)) if progress is not None else (lambda n=1: None)
-    prot = _Protector(client, budget)
+    prot = Protector(client, budget)
     base = pp.baseline()
 
     def adapter(s):
         return ScalarisedProblem(label, s)
 
     def solve(problem, x0, s=seed):
-        r = spent.add(_ipopt(problem, x0, budget, s))
+        r = spent.add(ipopt_solve(problem, x0, budget, s))
         tick()
         return r
 
@@ -75,7 +77,7 @@ def network_front(pp: ParetoProblem, points: int = DEFAULTS["points"], client=No
     anchors = {}
     for k, obj in enumerate(OBJECTIVES):
         prob = adapter(pp.anchor(obj))
-        prot.submit(obj, prob, _sobol(prob, anchor_starts, seed + 1000 + k), seed + 1000 + k)
+        prot.submit(obj, prob, sobol(prob, anchor_starts, seed + 1000 + k), seed + 1000 + k)
         anchors[obj] = [solve(prob, h) for h in _hints(pp, hints)]
     for obj, rs in prot.collect(lambda n: tick(n)).items():
         for r in rs:
@@ -92,12 +94,12 @@ def network_front(pp: ParetoProblem, points: int = DEFAULTS["points"], client=No
         if not damper_paths(pp.table2.model.network):
             note += ("; structurally so: every a-b path through the resistor also passes a capacitor, i.e. an "
                      "inerter of at most k_t k_e * 0.8 F (about 0.8 kg) in series with the damper")
-        extra = {"infeasible": note, "least_SWS_ratio": least,
-                 "closest": None if closest is None else _point(pp, closest.x, None, closest.status, "ipopt",
-                                                                closest.seed, "closest to feasible"),
-                 "settings": {"points": points, "n_starts": n_starts, "anchor_starts": anchor_starts,
-                              "budget": budget, "seed": seed}}
-        return _finish(pp, [], None, "eps-constraint/ipopt", spent, time.perf_counter() - t0, extra)
+        closest_pt = None if closest is None else make_point(pp, closest.x, None, closest.status, "ipopt",
+                                                             closest.seed, "closest to feasible")
+        return finish(pp, [], None, "eps-constraint/ipopt", spent.spent(), time.perf_counter() - t0,
+                      infeasible=note, least_SWS_ratio=least, closest=closest_pt,
+                      settings={"points": points, "n_starts": n_starts, "anchor_starts": anchor_starts,
+                                "budget": budget, "seed": seed})
     found = []      # (x, rms) of every feasible solution seen, judged by formulations
 
     def remember(x):
@@ -139,7 +141,7 @@ def network_front(pp: ParetoProblem, points: int = DEFAULTS["points"], client=No
     # 3. protection on Dask, meanwhile the final sweep
     problems = {float(e): adapter(pp.epsilon(float(e))) for e in grid}
     for i, (e, prob) in enumerate(problems.items()):
-        prot.submit(e, prob, _sobol(prob, n_starts, seed + i), seed + i)
+        prot.submit(e, prob, sobol(prob, n_starts, seed + i), seed + i)
     sweep = eps_solve_sweep(list(problems), best["DTL"].x, "sweep")
     protection = prot.collect(lambda n: tick(n))
 
@@ -173,12 +175,12 @@ def network_front(pp: ParetoProblem, points: int = DEFAULTS["points"], client=No
                                    status="repair: start kept", solver="ipopt", seed=seed,
                                    info={"origin": "repair"})
 
-    pts = [_point(pp, r.x, e, r.status, r.solver or "ipopt", r.seed, r.info.get("origin", "sweep"))
+    pts = [make_point(pp, r.x, e, r.status, r.solver or "ipopt", r.seed, r.info.get("origin", "sweep"))
            for e, r in sorted(chosen.items())]
-    anchor_pts = {obj: _point(pp, best[obj].x, None, best[obj].status, "ipopt", best[obj].seed, f"anchor {obj}")
+    anchor_pts = {obj: make_point(pp, best[obj].x, None, best[obj].status, "ipopt", best[obj].seed, f"anchor {obj}")
                   for obj in OBJECTIVES}
-    return _finish(pp, pts, paper_eps, "eps-constraint/ipopt", spent, time.perf_counter() - t0,
-                   {"anchors": anchor_pts, "eps_grid": [float(e) for e in sorted(problems)],
-                    "settings": {"points": points, "n_starts": n_starts, "anchor_starts": anchor_starts,
-                                 "budget": budget, "pilot": n_pilot, "seed": seed,
-                                 "dask": client is not None, "ipopt": dict(IPOPT_OPTIONS)}})
+    return finish(pp, pts, paper_eps, "eps-constraint/ipopt", spent.spent(), time.perf_counter() - t0,
+                  anchors=anchor_pts, eps_grid=tuple(float(e) for e in sorted(problems)),
+                  settings={"points": points, "n_starts": n_starts, "anchor_starts": anchor_starts,
+                            "budget": budget, "pilot": n_pilot, "seed": seed,
+                            "dask": client is not None, "ipopt": dict(IPOPT_OPTIONS)})

@@ -7,13 +7,15 @@ import numpy as np
 
 from formulations.problems.pareto import ParetoProblem
 
-from .front import _finish, _point
+from .front import finish, make_point
+from .results import Evaluations, Front
 from .settings import DEFAULTS
 
 
 def nsga2_front(pp: ParetoProblem, n_evals: int, pop_size: int = DEFAULTS["points"], seed: int = 0,
-                progress=None) -> dict:
+                progress=None) -> Front:
     """pymoo NSGA-II on (BA/BA_pas, DTL/DTL_pas) s.t. SWS <= SWS_pas, ``n_evals`` evaluations."""
+    # pymoo is imported only for the peer, which most runs do not ask for
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.problem import Problem
     from pymoo.optimize import minimize
@@ -38,8 +40,6 @@ def nsga2_front(pp: ParetoProblem, n_evals: int, pop_size: int = DEFAULTS["point
     res = minimize(_P(), NSGA2(pop_size=pop_size), ("n_eval", int(n_evals)), seed=seed, verbose=False)
     n_done = int(res.algorithm.evaluator.n_eval)
     X = np.atleast_2d(res.X) if res.X is not None else np.zeros((0, len(pp.names)))
-    pts = [_point(pp, x, None, "nsga2", "nsga2", seed, "nsga2") for x in X]
-    return _finish(pp, pts, None, "nsga2", {"solves": 1, "n_evals": n_done, "n_grad_evals": 0, "n_hess_evals": 0,
-                                            "total": n_done},
-                   time.perf_counter() - t0, {"settings": {"pop_size": pop_size, "n_evals": int(n_evals),
-                                                           "seed": seed}})
+    pts = [make_point(pp, x, None, "nsga2", "nsga2", seed, "nsga2") for x in X]
+    return finish(pp, pts, None, "nsga2", Evaluations(solves=1, n_evals=n_done), time.perf_counter() - t0,
+                  settings={"pop_size": pop_size, "n_evals": int(n_evals), "seed": seed})

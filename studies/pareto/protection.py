@@ -7,19 +7,20 @@ import os
 
 import numpy as np
 
+from formulations.errors import InputError
 from solvers import Result
+from solvers.multistart import sobol_starts
 
-from .adapter import _ipopt
+from .adapter import ipopt_solve
 
 
 def protect_task(problem, starts, budget, seed) -> list[Result]:
     """IPOPT from each start (runs on a Dask worker; module level so that it pickles)."""
-    return [_ipopt(problem, x, budget, seed) for x in starts]
+    return [ipopt_solve(problem, x, budget, seed) for x in starts]
 
 
-def _sobol(problem, n, seed) -> np.ndarray:
-    from solvers.multistart import sobol_starts
-
+def sobol(problem, n, seed) -> np.ndarray:
+    """``n`` scrambled Sobol starts (log10 values) in the problem's box."""
     return sobol_starts(problem, n, seed) if n > 0 else np.zeros((0, problem.dim))
 
 
@@ -30,7 +31,7 @@ def dask_client(scheduler=None, n_workers=None):
     if scheduler == "sync":
         yield None
         return
-    from distributed import Client, LocalCluster
+    from distributed import Client, LocalCluster   # heavy: imported only when a cluster is wanted
 
     if isinstance(scheduler, Client):
         yield scheduler
@@ -53,10 +54,10 @@ def dask_client(scheduler=None, n_workers=None):
         finally:
             client.close()
         return
-    raise ValueError(f"scheduler must be None, 'sync' or 'tcp://HOST:PORT', got {scheduler!r}")
+    raise InputError(f"scheduler must be None, 'sync' or 'tcp://HOST:PORT', got {scheduler!r}")
 
 
-class _Protector:
+class Protector:
     """Submits protection solves to Dask (or runs them in-process on ``collect``)."""
 
     def __init__(self, client, budget):

@@ -8,21 +8,25 @@ import time
 from pathlib import Path
 
 import numpy as np
+from tqdm import tqdm
 
+from formulations.errors import InputError
+from formulations.operating_point import OperatingPoint
 from formulations.paper import data as paper
 from formulations.paper.presets import PRESETS
 from formulations.problems.pareto import ParetoProblem, pareto_problem
-from solvers.result import jsonable
 
+from .curve import PassiveCurve
+from .dominance import dominance
 from .network import network_front
 from .output import markdown, summary_rows, write_outputs
-from .passive import PassiveCurve, passive_front
+from .passive import passive_front
 from .protection import dask_client
-from .quality import dominance
+from .results import Front, FrontSet
 from .settings import DEFAULTS, NETWORKS, REFERENCE_POINT
 
 
-def _preset_hints(pp: ParetoProblem, network) -> list:
+def preset_hints(pp: ParetoProblem, network) -> list:
     """Anchor hints: the paper's Table 2 values (presets) and the box centre."""
     hints = [0.5 * (pp.lower + pp.upper)]
     if network in paper.TABLE2_SI:
@@ -32,50 +36,48 @@ def _preset_hints(pp: ParetoProblem, network) -> list:
 
 
 def _bar(total, desc, progress):
-    from tqdm import tqdm
-
     return tqdm(total=total, desc=desc, unit="solve", file=sys.stderr, disable=not progress, leave=False)
 
 
-def compute_front(network: str | None, points: int = DEFAULTS["points"], speed: float = 20.0,
-                  noise_intensity=None, baseline_damping=None, client=None, n_starts: int = DEFAULTS["n_starts"],
-                  seed: int = 0, progress: bool = True, budget: int = DEFAULTS["budget"],
-                  anchor_starts: int = DEFAULTS["anchor_starts"]) -> dict:
+def compute_front(network: str | None, points: int = DEFAULTS["points"], point: OperatingPoint | None = None,
+                  client=None, n_starts: int = DEFAULTS["n_starts"], seed: int = DEFAULTS["seed"],
+                  progress: bool = True, budget: int = DEFAULTS["budget"],
+                  anchor_starts: int = DEFAULTS["anchor_starts"]) -> Front:
     """Front of one network (preset or netlist text) or, with ``network=None``, the conventional one."""
-    pp = pareto_problem(network, speed, noise_intensity, baseline_damping)
+    pp = pareto_problem(network, point)
     if network is None:
         with contextlib.closing(_bar(points, "Z0", progress)) as bar:
             return passive_front(pp, points, progress=bar)
-    total = (len(_preset_hints(pp, network)) + anchor_starts) * 2 + max(6, points // 3) + points * (1 + n_starts)
+    hints = preset_hints(pp, network)
+    total = (len(hints) + anchor_starts) * 2 + max(6, points // 3) + points * (1 + n_starts)
     with contextlib.closing(_bar(total, str(network)[:20], progress)) as bar:
-        return network_front(pp, points, client, n_starts, anchor_starts, budget, seed,
-                             hints=_preset_hints(pp, network), progress=bar)
+        return network_front(pp, points, client, n_starts, anchor_starts, budget, seed, hints=hints, progress=bar)
 
 
 def analyse(fronts: dict, curve: PassiveCurve) -> dict:
-    """Dominance of every network front over the conventional one (``fronts["Z0"]``)."""
+    """Every network front of ``fronts`` with its dominance over the conventional one (``fronts["Z0"]``)."""
     conv = fronts["Z0"]
-    return {name: dominance(f, curve, conv) for name, f in fronts.items() if name != "Z0"}
+    return {name: f if name == "Z0" else f.with_dominance(dominance(f, curve, conv)) for name, f in fronts.items()}
 
 
-def run_fronts(networks, points=DEFAULTS["points"], speed=20.0, noise_intensity=None, baseline_damping=None,
-               n_starts=DEFAULTS["n_starts"], seed=0, progress=True, scheduler=None,
-               budget=DEFAULTS["budget"], anchor_starts=DEFAULTS["anchor_starts"]) -> dict:
+def run_fronts(networks, points: int = DEFAULTS["points"], point: OperatingPoint | None = None,
+               n_starts: int = DEFAULTS["n_starts"], seed: int = DEFAULTS["seed"], progress: bool = True,
+               scheduler=None, budget: int = DEFAULTS["budget"],
+               anchor_starts: int = DEFAULTS["anchor_starts"]) -> FrontSet:
     """Fronts of ``networks`` (preset names or netlists) plus the conventional one, and their quality.
 
-    One Dask cluster (``scheduler``, see :func:`dask_client`) serves all networks. Returns
-    ``{"fronts": {"Z0": ..., name: ...}, "wall_s", "cluster_startup_s", "reference_point", "speed_m_s"}``;
-    every network front carries ``dominance`` against the conventional one.
+    One Dask cluster (``scheduler``, see :func:`~studies.pareto.protection.dask_client`) serves all
+    networks. Every network front of the returned :class:`FrontSet` (``"Z0"`` the conventional
+    one) carries its ``dominance`` against the conventional one.
     """
-    from tqdm import tqdm
-
     if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or points < 2:
-        raise ValueError(f"--points must be an integer >= 2, got {points!r}")
+        raise InputError(f"points must be an integer >= 2, got {points!r}")
+    point = OperatingPoint.at() if point is None else point
     t0 = time.perf_counter()
     nets = [n for n in networks if n is not None]
-    pp0 = pareto_problem(None, speed, noise_intensity, baseline_damping)
+    pp0 = pareto_problem(None, point)
     for n in nets:      # bad netlists fail here, before any cluster starts
-        pareto_problem(n, speed, noise_intensity, baseline_damping)
+        pareto_problem(n, point)
     with contextlib.closing(tqdm(total=len(nets) + 1, desc="pareto", unit="front", file=sys.stderr,
                                  disable=not progress)) as bar:
         bar.set_postfix_str("Z0")
@@ -88,39 +90,35 @@ def run_fronts(networks, points=DEFAULTS["points"], speed=20.0, noise_intensity=
                 t_c = time.perf_counter() - t0
                 for n in nets:
                     bar.set_postfix_str(str(n)[:24])
-                    fronts[n] = compute_front(n, points, speed, noise_intensity, baseline_damping, client,
-                                              n_starts, seed, progress, budget, anchor_starts)
+                    fronts[n] = compute_front(n, points, point, client, n_starts, seed, progress, budget,
+                                              anchor_starts)
                     bar.update(1)
-    dom = analyse(fronts, curve)
-    for name, d in dom.items():
-        fronts[name]["dominance"] = d
-    return {"fronts": fronts, "wall_s": time.perf_counter() - t0, "cluster_startup_s": t_c,
-            "reference_point": list(REFERENCE_POINT), "speed_m_s": speed}
+    return FrontSet(fronts=analyse(fronts, curve), point=point, wall_s=time.perf_counter() - t0,
+                    cluster_startup_s=t_c, reference_point=tuple(REFERENCE_POINT))
 
 
-def all_fronts(out_dir, points: int = DEFAULTS["points"], speed: float = 20.0, noise_intensity=None,
-               baseline_damping=None, n_starts: int = DEFAULTS["n_starts"], seed: int = 0, progress: bool = True,
-               scheduler=None, networks=NETWORKS, run: dict | None = None) -> dict:
+def all_fronts(out_dir, points: int = DEFAULTS["points"], point: OperatingPoint | None = None,
+               n_starts: int = DEFAULTS["n_starts"], seed: int = DEFAULTS["seed"], progress: bool = True,
+               scheduler=None, networks=NETWORKS, run: FrontSet | None = None) -> dict:
     """All nine networks and the conventional front in one run and one figure (the study's entry point).
 
     Writes ``pareto_all.{csv,png,json}`` and ``pareto_all_summary.md`` to ``out_dir`` and returns a
     JSON-able summary: ``markdown``, ``figures`` (paths relative to the parent of ``out_dir``,
     where the study report lives), ``files``, per-front ``summary`` rows, ``hypervolume`` per front,
-    ``wall_s``. ``run`` (from :func:`run_fronts`) skips the computation.
+    ``wall_s``, ``operating_point``. ``run`` (from :func:`run_fronts`) skips the computation.
     """
     networks = list(networks)
     bad = [n for n in networks if n not in PRESETS]
     if bad:
-        raise ValueError(f"unknown preset(s) {', '.join(bad)}; known: {', '.join(PRESETS)}")
+        raise InputError(f"unknown preset(s) {', '.join(bad)}; known: {', '.join(PRESETS)}")
     if run is None:
-        run = run_fronts(networks, points, speed, noise_intensity, baseline_damping, n_starts, seed, progress,
-                         scheduler)
-    files = write_outputs(out_dir, run, "pareto_all", f"Comfort vs tyre load, all networks, {speed:g} m/s "
+        run = run_fronts(networks, points, point, n_starts, seed, progress, scheduler)
+    files = write_outputs(out_dir, run, "pareto_all", f"Comfort vs tyre load, all networks, {run.speed_m_s:g} m/s "
                                                      "(SWS <= SWS_pas; dotted: BA_pas)")
-    out = Path(out_dir)
-    rel = os.path.relpath(files["png"], out.parent)
-    return jsonable({"markdown": markdown(run), "figures": {"Pareto fronts, all networks": rel},
-                     "files": files, "summary": summary_rows(run),
-                     "hypervolume": {k: f["hypervolume"] for k, f in run["fronts"].items()},
-                     "wall_s": run["wall_s"], "cluster_startup_s": run["cluster_startup_s"],
-                     "reference_point": list(REFERENCE_POINT), "speed_m_s": speed, "points": points})
+    rel = os.path.relpath(files["png"], Path(out_dir).parent)
+    return {"markdown": markdown(run), "figures": {"Pareto fronts, all networks": rel},
+            "files": files, "summary": summary_rows(run),
+            "hypervolume": {k: f.hypervolume for k, f in run.fronts.items()},
+            "wall_s": run.wall_s, "cluster_startup_s": run.cluster_startup_s,
+            "reference_point": list(REFERENCE_POINT), "speed_m_s": run.speed_m_s, "points": points,
+            "operating_point": run.point.to_dict()}
