@@ -1,79 +1,125 @@
-"""Markdown of the study report from the sections' JSON results."""
+"""Markdown of the study report from the sections' JSON results.
+
+Every sentence that states a number or a verdict is computed here from the results of the
+run being reported; fixed text only describes methods or quotes the paper.
+"""
 from __future__ import annotations
 
-import json
+import math
+
+from formulations.defaults import (DEFAULT_BASELINE_DAMPING_NS_PER_M, DEFAULT_NOISE_INTENSITY,
+                                   ISO8608_NOISE_INTENSITY)
+from formulations.paper import data as paper
+
+from .bench import markdown as bench_markdown
+from .options import dumps
+
+#: a model value within this relative distance of the paper's "reproduces" it
+REPRODUCES_RTOL = 0.05
+OUTPUTS = ("BA", "SWS", "DTL")
 
 INTRO = """# hmdv-bridge study report
 
 This report re-implements "Optimal design and dynamic performance analysis of HMDV suspension
 based on bridge network" (Yang et al., Acta Mech. Sin. 41, 524208, 2025) in SI units and
 shows every number of the paper beside what the model gives. RMS values are H2 norms from
-Lyapunov equations (checked against exact rational arithmetic); optima come from IPOPT with
-exact CasADi derivatives, multi-start IPOPT, the paper's Hooke-Jeeves pattern search and three
-peers. The paper's own element values are also evaluated in the model.
+Lyapunov equations; optima come from {solvers}. The paper's own element values are also
+evaluated in the model.
 
 Budget: {budget}. Regenerate with `make study` (or `hmdv study --out results{flag}`).
 """
 
-MISPRINTS = """## Misprints and inconsistencies found in the paper
 
-* **Road model, Eq. (14).** Printed as `z_r' = -0.111 [u z_r + 40 sqrt(G_q u) w]`: the factor
-  -0.111 multiplies the noise term too, 0.111 is not 2 pi n00 = 0.0691, the constant 40 has no
-  unit and `w` is called "integral white noise". We use the standard SI filter
-  `z_r' = -2 pi n00 u z_r + 2 pi n0 sqrt(G_q u) w` with n00 = 0.011 1/m, n0 = 0.1 1/m.
-* **Units of the element values.** Table 2 gives R = 600-950 ohm with k_t k_e = 0.98: through
-  the motor that is a damper of about 0.0016 N s/m, so the paper's networks barely damp the
-  car in SI and their RMS values are orders of magnitude above Table 3 (see the table of the
-  paper's values evaluated in our model). The paper's Table 3 cannot follow from its Table 2 in
-  the stated units.
-* **Equivalent damping ratio, Eq. (19)-(20).** `k_t k_t` is printed where `k_t k_e` belongs, and
-  `Z_e` where its reciprocal (the admittance) belongs.
-* **Table 3 percentages.** The SWS percentages differ by up to 0.5 points from the ones the
-  printed four-decimal values give (the authors rounded after computing).
-"""
-
-
-def render(results: dict, quick: bool) -> str:
-    parts = [INTRO.format(budget="quick (default)" if quick else "full", flag="" if quick else " --full")]
-    parts.append(_calibration(results.get("calibration")))
-    parts.append(MISPRINTS + _printed(results.get("networks")))
-    parts.append(_table2(results.get("table2")))
-    parts.append(_bench(results.get("bench")))
-    parts.append(_passivity(results.get("table2"), results.get("passivity_paper")))
-    parts.append(_generic("Pareto fronts of comfort against tyre load", results.get("pareto")))
-    parts.append(_analyses(results.get("analyses")))
-    parts.append(_conclusions(results))
-    parts.append(_timings(results))
+def render(results: dict, full: bool) -> str:
+    """The whole report: every section present in ``results``, then the conclusions and timings."""
+    parts = [_intro(results, full), _calibration(results.get("calibration")),
+             _misprints(results.get("networks")), _table2(results.get("table2")), _bench(results.get("bench")),
+             _passivity(results.get("passivity_paper")),
+             _generic("Pareto fronts of comfort against tyre load", results.get("pareto")),
+             _analyses(results.get("analyses")), _conclusions(results), _timings(results)]
     return "\n\n".join(p for p in parts if p) + "\n"
+
+
+def _intro(results, full: bool) -> str:
+    b = results.get("bench")
+    solvers = ", ".join(b["summary"]["solvers"]) if b else "the solvers of the benchmark section"
+    return INTRO.format(budget="full" if full else "quick (default)", flag=" --full" if full else "",
+                        solvers=solvers)
+
+
+def _pct(model, printed) -> float:
+    return 100 * (model / printed - 1)
 
 
 def _calibration(cal) -> str:
     if not cal:
         return ""
+    c, q = cal["damping_Ns_per_m"], cal["noise_intensity"]
+    same = math.isclose(c, DEFAULT_BASELINE_DAMPING_NS_PER_M, abs_tol=0.05) and math.isclose(
+        q, DEFAULT_NOISE_INTENSITY, abs_tol=5e-5)
+    defaults = ("They are the defaults everywhere." if same else
+                f"The defaults (c_pas = {DEFAULT_BASELINE_DAMPING_NS_PER_M:g} N s/m, q = {DEFAULT_NOISE_INTENSITY:g}) "
+                "differ from this fit: update formulations/defaults.py.")
+    n = len(cal["rows"]) * len(OUTPUTS)
     lines = ["## Calibration of the unstated baseline",
              "",
              "The paper states neither the damper c_pas of its conventional suspension Z0 nor the "
-             "white-noise convention. Both are fitted (log least squares) to the nine Z0 numbers of "
-             f"Tables 3-5: **c_pas = {cal['damping_Ns_per_m']:.1f} N s/m**, **q = {cal['noise_intensity']:.4f}** "
-             "(the ISO 8608 spectrum corresponds to q = 0.5). They are the defaults everywhere.",
+             f"white-noise convention. Both are fitted (log least squares) to the {n} Z0 numbers of "
+             f"Tables 3-5: **c_pas = {c:.1f} N s/m**, **q = {q:.4f}** "
+             f"(the ISO 8608 spectrum corresponds to q = {ISO8608_NOISE_INTENSITY:g}). {defaults}",
              "", "| speed (m/s) | output | paper | model | residual |", "|---|---|---|---|---|"]
     for row in cal["rows"]:
-        for k in ("BA", "SWS", "DTL"):
+        for k in OUTPUTS:
             p, m = row["paper"][k], row["model"][k]
-            lines.append(f"| {row['speed_m_s']:g} | {k} | {p:.5g} | {m:.5g} | {100 * (m / p - 1):+.2f}% |")
+            lines.append(f"| {row['speed_m_s']:g} | {k} | {p:.5g} | {m:.5g} | {_pct(m, p):+.2f}% |")
     return "\n".join(lines)
 
 
-def _printed(net) -> str:
+def _misprints(net) -> str:
     if not net:
         return ""
-    lines = ["* **Printed admittance coefficients that disagree with their own network** "
-             "(derived by nodal analysis; the derived formula is used):"]
-    for row in net["networks"]:
-        for d in row["printed_disagreements"]:
+    road, pv = net["road"], net["paper_values"]
+    lo_c, hi_c = pv["R_as_damper_Ns_per_m"]
+    lines = ["## Misprints and inconsistencies found in the paper", "",
+             "* **Road model, Eq. (14).** Printed as `z_r' = -0.111 [u z_r + 40 sqrt(G_q u) w]`: the factor "
+             f"-0.111 multiplies the noise term too, 0.111 is not 2 pi n00 = {road['two_pi_n00']:.4f}, the constant "
+             "40 has no unit and `w` is called \"integral white noise\". We use the standard SI filter "
+             "`z_r' = -2 pi n00 u z_r + 2 pi n0 sqrt(G_q u) w` with "
+             f"n00 = {road['lower_wavenumber_per_m']:g} 1/m, n0 = {road['reference_wavenumber_per_m']:g} 1/m.",
+             f"* **Units of the element values.** Table 2 gives R = {pv['R_ohm'][0]:g}-{pv['R_ohm'][1]:g} ohm with "
+             f"k_t k_e = {pv['motor_constant']:g}: through the motor that is a damper of "
+             f"{lo_c:.2g}-{hi_c:.2g} N s/m. {_paper_values_sentence(pv)}",
+             "* **Equivalent damping ratio, Eq. (19)-(20).** `k_t k_t` is printed where `k_t k_e` belongs, and "
+             "`Z_e` where its reciprocal (the admittance) belongs."]
+    disagreements = [(row, d) for row in net["networks"] for d in row["printed_disagreements"]]
+    if disagreements:
+        lines.append(f"* **{len(disagreements)} printed admittance coefficients disagree with their own network** "
+                     "(derived by nodal analysis; the derived formula is used):")
+        for row, d in disagreements:
             lines.append(f"  * {row['name']} ({row['netlist']}), coefficient {d['coefficient']}: printed "
                          f"`{d['printed']}`, derived `{d['derived']}`")
     return "\n".join(lines)
+
+
+def _paper_ba_ratios(pv) -> dict:
+    """Model BA at the paper's Table 2 values over the paper's Table 3 BA, per network (stable ones)."""
+    return {n: r["BA"] / pv["table3"][n]["BA"] for n, r in pv["rms"].items() if r is not None}
+
+
+def _paper_values_sentence(pv) -> str:
+    ratios = _paper_ba_ratios(pv)
+    unstable = sorted(n for n, r in pv["rms"].items() if r is None)
+    off = sorted(n for n, v in ratios.items() if abs(v - 1) > REPRODUCES_RTOL)
+    parts = []
+    if ratios:
+        parts.append(f"At the paper's Table 2 values the model's RMS BA is {min(ratios.values()):.3g} to "
+                     f"{max(ratios.values()):.3g} times its Table 3 values")
+    if unstable:
+        parts.append(f"the loop is not stable for {', '.join(unstable)}")
+    verdict = (f"so the paper's Table 3 does not follow from its Table 2 in the stated units ({len(off)} of "
+               f"{len(ratios)} networks off by more than {REPRODUCES_RTOL:.0%})" if off or unstable else
+               f"so its Table 3 follows from its Table 2 within {REPRODUCES_RTOL:.0%}")
+    return "; ".join(parts) + (", " if parts else "") + verdict + "."
 
 
 def _table2(t2) -> str:
@@ -91,29 +137,25 @@ def _table2(t2) -> str:
 def _bench(b) -> str:
     if not b:
         return ""
-    from .bench import markdown
-
-    body = markdown(b["summary"]).split("\n", 1)[1]  # its own title repeats this section's heading
+    body = bench_markdown(b["summary"]).split("\n", 1)[1]  # its own title repeats this section's heading
     lines = ["# Solver benchmark on the Table 2 problem", body, ""]
     for name, path in b.get("figures", {}).items():
         lines.append(f"![{name}]({path})")
     return "\n".join(lines)
 
 
-def _passivity(t2, paper) -> str:
+def _passivity(section) -> str:
     lines = ["# Positive-real verification"]
-    if paper and "markdown" in paper:
-        lines += ["", paper["markdown"]]
-    elif paper and "skipped" not in paper:
-        lines += ["", "```json", json.dumps(paper, indent=1, default=str)[:4000], "```"]
+    if section and "markdown" in section:
+        lines += ["", section["markdown"]]
+    elif section:
+        lines += ["", "```json", dumps({k: v for k, v in section.items() if k not in ("wall_s", "study")}), "```"]
     return "\n".join(lines)
 
 
 def _generic(title, section) -> str:
     if not section:
         return ""
-    if "skipped" in section:
-        return f"# {title}\n\nNot run: {section['skipped']}."
     lines = [f"# {title}", ""]
     if "markdown" in section:
         lines.append(section["markdown"])
@@ -122,39 +164,10 @@ def _generic(title, section) -> str:
     return "\n".join(lines)
 
 
-ANALYSIS_TITLES = {
-    "speed_sweep": "Speed sweep (Tables 4 and 5)",
-    "frequency_responses": "Frequency responses (Fig. 7)",
-    "equivalent_damping_ratio": "Equivalent damping ratio (Fig. 8, Eq. 18-23)",
-    "sensitivity_maps": "Sensitivity maps around our Z7 optimum (Figs. 9-12)",
-    "sensitivity_maps_paper_box": "Sensitivity maps over the paper's Table 6 box",
-    "time_domain": "Time-domain responses (Figs. 5 and 6)",
-    "motor_constant_study": "Motor-constant study",
-}
-
-
 def _figures(files) -> list[str]:
     png = (files or {}).get("png")
     paths = png if isinstance(png, list) else [png] if png else []
     return [f"![{p.rsplit('/', 1)[-1]}]({p})" for p in paths]
-
-
-def _analyses(section) -> str:
-    if not section:
-        return ""
-    lines = ["# The paper's remaining analyses"]
-    for key, title in ANALYSIS_TITLES.items():
-        a = section.get(key)
-        if not a:
-            continue
-        lines += ["", f"## {title}", ""]
-        formatter = globals().get(f"_fmt_{key}")
-        if formatter:
-            lines += formatter(a)
-        for f in a.get("findings", []) if isinstance(a.get("findings"), list) else []:
-            lines.append(f"* {f}")
-        lines += [""] + _figures(a.get("files"))
-    return "\n".join(lines)
 
 
 def _ratio(r, k):
@@ -204,10 +217,6 @@ def _fmt_sensitivity_maps(a) -> list[str]:
     return lines
 
 
-def _fmt_sensitivity_maps_paper_box(a) -> list[str]:
-    return _fmt_sensitivity_maps(a)
-
-
 def _fmt_time_domain(a) -> list[str]:
     lines = ["| speed (m/s) | suspension | output | simulated RMS | H2 RMS | standard error | agrees |",
              "|---|---|---|---|---|---|---|"]
@@ -237,55 +246,197 @@ def _fmt_motor_constant_study(a) -> list[str]:
     return lines
 
 
+#: (result key, title, table formatter) of each analysis, in the report's order
+ANALYSES = (
+    ("speed_sweep", "Speed sweep (Tables 4 and 5)", _fmt_speed_sweep),
+    ("frequency_responses", "Frequency responses (Fig. 7)", _fmt_frequency_responses),
+    ("equivalent_damping_ratio", "Equivalent damping ratio (Fig. 8, Eq. 18-23)", None),
+    ("sensitivity_maps", "Sensitivity maps around our Z7 optimum (Figs. 9-12)", _fmt_sensitivity_maps),
+    ("sensitivity_maps_paper_box", "Sensitivity maps over the paper's Table 6 box", _fmt_sensitivity_maps),
+    ("time_domain", "Time-domain responses (Figs. 5 and 6)", _fmt_time_domain),
+    ("motor_constant_study", "Motor-constant study", _fmt_motor_constant_study),
+)
+
+
+def _analyses(section) -> str:
+    if not section:
+        return ""
+    lines = ["# The paper's remaining analyses"]
+    for key, title, formatter in ANALYSES:
+        a = section.get(key)
+        if not a:
+            continue
+        lines += ["", f"## {title}", ""]
+        if formatter is not None:
+            lines += formatter(a)
+        for f in a.get("findings", []) if isinstance(a.get("findings"), list) else []:
+            lines.append(f"* {f}")
+        lines += [""] + _figures(a.get("files"))
+    return "\n".join(lines)
+
+
+# -- conclusions: one function per claim, each computed from its section --------------------------
+def _conclude_baseline(cal) -> str:
+    res = {(r["speed_m_s"], k): _pct(r["model"][k], r["paper"][k]) for r in cal["rows"] for k in OUTPUTS}
+    worst = max(abs(v) for v in res.values())
+    dtl = [v for (_, k), v in res.items() if k == "DTL"]
+    side = "below" if all(v < 0 for v in dtl) else "above" if all(v > 0 for v in dtl) else "on both sides of"
+    return (f"* **Baseline Z0: reproduces to {worst:.1f}%.** Two unstated quantities (c_pas, q) fitted to "
+            f"{len(res)} numbers; the model's DTL is {side} the paper's at every speed "
+            f"({min(dtl):+.1f}% to {max(dtl):+.1f}%).")
+
+
+def _conclude_table2(t2, net) -> list[str]:
+    lines = []
+    if net:
+        pv = net["paper_values"]
+        lo_c, hi_c = pv["R_as_damper_Ns_per_m"]
+        ratios = _paper_ba_ratios(pv)
+        reproduces = ratios and all(abs(v - 1) <= REPRODUCES_RTOL for v in ratios.values()) and len(ratios) == len(
+            pv["rms"])
+        head = "reproduce" if reproduces else "do not reproduce"
+        span = (f"the model's RMS BA at the paper's values is {min(ratios.values()):.3g} to "
+                f"{max(ratios.values()):.3g} times Table 3's" if ratios else "no network is stable at them")
+        lines.append(f"* **The paper's Table 2 values {head} Table 3.** In SI with k_t k_e = {pv['motor_constant']:g} "
+                     f"its resistors ({pv['R_ohm'][0]:g}-{pv['R_ohm'][1]:g} ohm) are dampers of {lo_c:.2g}-{hi_c:.2g} "
+                     f"N s/m; {span}.")
+    if not t2:
+        return lines
+    rows = {r["network"]: r for r in t2["rows"]}
+    feas = [n for n, r in rows.items() if n != "Z0*" and r.get("feasible")]
+    infeas = [n for n, r in rows.items() if n != "Z0*" and not r.get("feasible")]
+    base = paper.TABLE3["Z0"]["DTL"]
+    improved = [n for n in paper.NETWORKS if paper.TABLE3[n]["DTL"] < base]
+    if infeas:
+        lines.append(f"* **Feasibility:** {', '.join(infeas)} have no design that is as good as Z0 on BA and SWS "
+                     f"inside the paper's box; the paper reports a lower DTL than Z0 for {len(improved)} of "
+                     f"{len(paper.NETWORKS)}. Feasible: {', '.join(feas) or 'none'}.")
+    z = t2.get("z0_star")
+    if z and feas:
+        best = min(feas, key=lambda n: rows[n]["J"])
+        j_net, j_star = rows[best]["J"], z["J"]
+        share = (1 - j_star) / (1 - j_net) if j_net < 1 else math.inf
+        verdict = ("Most of the gain is the damper, not the network" if share >= 0.5 else
+                   "Most of the gain is the network, not the damper")
+        paper_z7 = _pct(paper.TABLE3["Z7"]["DTL"], base)
+        lines.append(f"* **{verdict}.** The best network ({best}) reaches J = {j_net:.4f} "
+                     f"(DTL {100 * (j_net - 1):+.2f}% against Z0); Z0*, the plain damper retuned to "
+                     f"c = {z['damping_Ns_per_m']:.0f} N s/m by the same problem, reaches J = {j_star:.4f} "
+                     f"({100 * (j_star - 1):+.2f}%), {min(share, 1e9):.0%} of the network's gain. The paper's Z7 "
+                     f"claim ({paper_z7:+.2f}%) is {abs(paper_z7 - 100 * (j_star - 1)):.2f} points from what "
+                     "retuning the damper alone gives.")
+    return lines
+
+
+def _conclude_bench(b) -> str:
+    sv = b["summary"]["solvers"]
+    return "* **Solvers:** " + "; ".join(f"{k} succeeds on {v['success_rate']:.0%} of solvable runs"
+                                         for k, v in sv.items()) + "."
+
+
+def _conclude_misprints(net) -> str:
+    n = sum(len(row["printed_disagreements"]) for row in net["networks"])
+    return (f"* **Misprints:** {n} printed admittance coefficients disagree with their own networks (listed "
+            "above); the derived coefficients are used throughout.")
+
+
+def _conclude_speed_sweep(a, network="Z7") -> str | None:
+    rows = [r for r in a.get("rows", []) if r["suspension"] == network and r["mode"] == "fixed"
+            and r.get("ratios") and r["speed_m_s"] != r.get("tuned_at_m_s")]
+    if not rows:
+        return None
+    ref = rows[0]["tuned_at_m_s"]
+    keeps = {k: [r["speed_m_s"] for r in rows if r["ratios"][k] < 1] for k in OUTPUTS}
+    speeds = [r["speed_m_s"] for r in rows]
+    kept = [k for k in OUTPUTS if len(keeps[k]) == len(rows)]
+    lost = {k: [s for s in speeds if s not in keeps[k]] for k in OUTPUTS if k not in kept}
+    text = (f"* **Tables 4 and 5:** the {ref:g} m/s {network} design evaluated at "
+            f"{', '.join(f'{s:g}' for s in speeds)} m/s keeps its gains over Z0 in "
+            f"{', '.join(kept) or 'no output'}")
+    if lost:
+        text += "; it is worse than Z0 in " + "; ".join(f"{k} at {', '.join(f'{s:g}' for s in v)} m/s"
+                                                          for k, v in lost.items())
+    diffs = [(100 * abs(r["ratios"][k] - r["paper_ratios"][k]), k, r["speed_m_s"]) for r in rows
+             if r.get("paper_ratios") for k in OUTPUTS]
+    if diffs:
+        d, k, s = max(diffs)
+        text += f". Against the paper's ratios the largest difference is {d:.1f} points ({k} at {s:g} m/s)"
+    return text + "."
+
+
+def _conclude_frequency(a) -> str | None:
+    summary = a.get("summary", {})
+    parts = []
+    for label in ("Z7", "Z0*"):
+        rel = (summary.get(label) or {}).get("DTL", {}).get("relative_to_Z0")
+        if not rel:
+            continue
+        below = [hz for hz, v in rel.items() if v < 1]
+        above = [hz for hz, v in rel.items() if v > 1]
+        parts.append(f"{label}'s DTL gain is below Z0's at {', '.join(below) or 'none'} Hz and above it at "
+                     f"{', '.join(above) or 'none'} Hz")
+    if not parts:
+        return None
+    return ("* **Fig. 7** (the paper: DTL gain below Z0 at low and high frequency, above it at 2-5 Hz): "
+            + "; ".join(parts) + ".")
+
+
+def _conclude_damping(a, network="Z7", from_hz=2.0) -> str | None:
+    ours = (a.get("ours_at_hz") or {}).get(network)
+    theirs = (a.get("paper_values_at_hz") or {}).get(network)
+    if not ours:
+        return None
+    z = [v for hz, v in ours.items() if float(hz) >= from_hz]
+    text = (f"* **Fig. 8:** our {network} optimum has an equivalent damping ratio of {min(z):.2f}-{max(z):.2f} "
+            f"from {from_hz:g} Hz up (the paper: \"{(a.get('fig8_claims') or {}).get(network, '-')}\")")
+    if theirs:
+        t = [v for hz, v in theirs.items() if float(hz) >= from_hz]
+        text += f"; at the paper's Table 2 values (SI) it is {min(t):.2g}-{max(t):.2g}"
+    return text + "."
+
+
+def _conclude_sensitivity(ours, theirs) -> str | None:
+    if not ours or not ours.get("maps"):
+        return None
+    widest = {pair: max(v for v in m["relative_range"].values() if v is not None) for pair, m in ours["maps"].items()}
+    top = max(widest, key=widest.get)
+    low = min(widest, key=widest.get)
+    text = (f"* **Figs. 9-12:** around our optimum the widest map is {top} (largest relative range "
+            f"{widest[top]:.2%}), the narrowest {low} ({widest[low]:.2%}); along R: "
+            + ", ".join(f"{k} {v}" for k, v in ours.get("R_sweep", {}).get("trend", {}).items()))
+    if theirs and theirs.get("centre_rms") and theirs.get("baseline_rms"):
+        r = theirs["centre_rms"]["BA"] / theirs["baseline_rms"]["BA"]
+        text += f". At the centre of the paper's Table 6 box the model's BA is {r:.3g} times Z0's"
+    return text + "."
+
+
+def _conclude_time_domain(a) -> str:
+    verdict = "agrees" if a.get("all_agree") else "does not agree"
+    rule = (a.get("provenance") or {}).get("agreement_rule", "")
+    return (f"* **Figs. 5 and 6:** the simulated RMS {verdict} with the H2 value at every speed and suspension "
+            f"(largest |z| = {a['max_abs_z']:.2f}; rule: {rule}).")
+
+
 def _conclusions(results) -> str:
     lines = ["# What reproduces and what does not", ""]
-    cal = results.get("calibration")
-    if cal:
-        worst = max(abs(100 * (r["model"][k] / r["paper"][k] - 1)) for r in cal["rows"] for k in ("BA", "SWS", "DTL"))
-        lines.append(f"* **Baseline Z0: reproduces to {worst:.1f}%.** Two unstated quantities (c_pas, q) fitted to "
-                     "nine numbers; the model keeps DTL below the paper's by the same few per cent at every speed.")
-    t2 = results.get("table2")
-    if t2:
-        rows = {r["network"]: r for r in t2["rows"]}
-        feas = [n for n, r in rows.items() if n != "Z0*" and r.get("feasible")]
-        infeas = [n for n, r in rows.items() if n != "Z0*" and not r.get("feasible")]
-        star = rows.get("Z0*")
-        lines.append("* **The paper's Table 2 values do not reproduce Table 3.** In SI with k_t k_e = 0.98 its "
-                     "resistors (600-950 ohm) are dampers of about 0.001 N s/m: every network at the paper's values "
-                     "is all but undamped, with RMS values orders of magnitude above Table 3.")
-        if infeas:
-            lines.append(f"* **Feasibility:** {', '.join(infeas)} have no design that is as good as Z0 on BA and SWS "
-                         "inside the paper's box (they are capacitive or only weakly resistive at the body mode); "
-                         f"the paper reports improvements for all nine. Feasible: {', '.join(feas)}.")
-        if star and feas:
-            best = min(feas, key=lambda n: rows[n]["J"])
-            lines.append(f"* **Most of the gain is the damper, not the network.** The best network ({best}) reaches "
-                         f"J = {rows[best]['J']:.4f} (DTL {100 * (rows[best]['J'] - 1):+.2f}% against Z0), but Z0*, "
-                         f"the plain damper retuned to c = {star['values']['c']:.0f} N s/m by the same problem, already "
-                         f"reaches J = {star['J']:.4f} ({100 * (star['J'] - 1):+.2f}%). The paper's Z7 claim (-10.76%) "
-                         "is about what retuning the damper alone gives.")
-    b = results.get("bench")
-    if b:
-        sv = b["summary"]["solvers"]
-        lines.append("* **Solvers:** " + "; ".join(
-            f"{k} succeeds on {v['success_rate']:.0%} of solvable runs" for k, v in sv.items()) +
-            ". The paper's pattern search with an extreme barrier stalls on the active BA constraint.")
-    lines.append("* **Misprints** (listed above) do not change the physics once the derived admittances are used.")
-    lines += [
-        "* **Tables 4 and 5** reproduce in trend: the 20 m/s Z7 design keeps its DTL and SWS gains at 10 and 30 m/s "
-        "and loses a little BA at 30 m/s, within about 1.5 points of the paper; the retuned damper Z0* drifts the same "
-        "way, so the drift comes from BA being the active constraint.",
-        "* **Fig. 7** reproduces qualitatively (DTL gain below Z0 at low and high frequency, above it at 2-5 Hz), "
-        "and so does Z0*.",
-        "* **Fig. 8** does not reproduce from the paper's Table 2 values under any reading of its units; our own Z7 "
-        "optimum has a flat equivalent damping ratio near 0.23, close to the paper's \"about 0.2\".",
-        "* **Figs. 9-12**: around our optimum the capacitor and inductor pairs barely matter and R dominates; of the "
-        "paper's stated trends only the SWS one agrees. Around the paper's Table 6 box the loop is all but undamped.",
-        "* **Figs. 5 and 6**: the simulated RMS agrees with the H2 value within its statistical error at every speed.",
-    ]
+    if results.get("calibration"):
+        lines.append(_conclude_baseline(results["calibration"]))
+    lines += _conclude_table2(results.get("table2"), results.get("networks"))
+    if results.get("bench"):
+        lines.append(_conclude_bench(results["bench"]))
+    if results.get("networks"):
+        lines.append(_conclude_misprints(results["networks"]))
+    an = results.get("analyses") or {}
+    lines += [s for s in (
+        an.get("speed_sweep") and _conclude_speed_sweep(an["speed_sweep"]),
+        an.get("frequency_responses") and _conclude_frequency(an["frequency_responses"]),
+        an.get("equivalent_damping_ratio") and _conclude_damping(an["equivalent_damping_ratio"]),
+        _conclude_sensitivity(an.get("sensitivity_maps"), an.get("sensitivity_maps_paper_box")),
+        an.get("time_domain") and _conclude_time_domain(an["time_domain"]),
+    ) if s]
     return "\n".join(lines)
 
 
 def _timings(results) -> str:
     rows = [f"| {k} | {v.get('wall_s', 0):.1f} |" for k, v in results.items() if isinstance(v, dict)]
-    return "## Section timings (s)\n\n| section | wall s |\n|---|---|\n" + "\n".join(rows)
+    return "## Section timings of this run (s)\n\n| section | wall s |\n|---|---|\n" + "\n".join(rows)

@@ -1,159 +1,197 @@
 """The main job: every analysis of the paper, composed into ``results/report.md``.
 
 Each section writes its numbers to ``OUT/checkpoints/<section>.json``; a rerun reads
-them back instead of recomputing, so an interrupted study resumes where it stopped.
+them back instead of recomputing (when they were computed at the same operating point and
+budget), so an interrupted study resumes where it stopped. A section's result is always the
+JSON its checkpoint holds, so a fresh run and a resumed one render the same report.
 """
 from __future__ import annotations
 
 import json
+import math
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
+from tqdm import tqdm
+
+from formulations.operating_point import OperatingPoint
+from formulations.paper import data as paper
+from formulations.paper.calibration import calibrate
+from formulations.paper.presets import PRESETS, degrees, derived_coefficients, expression_text, printed_disagreements
+from formulations.passivity import paper_report
+from formulations.problems.retuned import best_damper
+from formulations.problems.table2 import table2_problem
+
+from . import analyses as an
+from . import bench
+from . import table2 as t2
+from .options import dumps
+from .pareto import all_fronts
 from .report import render
+from .store import RunStore
 
-#: (name, function name in this module); the report follows this order
-SECTIONS = ("calibration", "networks", "bench", "table2", "passivity_paper", "pareto", "analyses")
-
-
-def run_study(out_dir="results", quick=True, progress=True, fresh=False) -> Path:
-    """Run (or resume) every section and write the report; returns the report path."""
-    from tqdm import tqdm
-
-    out = Path(out_dir)
-    (out / "checkpoints").mkdir(parents=True, exist_ok=True)
-    results, timings = {}, {}
-    bar = tqdm(SECTIONS, desc="study", unit="section", disable=not progress)
-    for name in bar:
-        bar.set_postfix_str(name)
-        path = out / "checkpoints" / f"{name}.json"
-        if path.exists() and not fresh:
-            results[name] = json.loads(path.read_text())
-            continue
-        t0 = time.perf_counter()
-        results[name] = globals()[f"section_{name}"](out, quick, progress, results)
-        results[name]["wall_s"] = time.perf_counter() - t0
-        path.write_text(json.dumps(results[name], indent=2, default=str))
-    report = out / "report.md"
-    report.write_text(render(results, quick))
-    return report
+#: the two budgets: bench seeds and front points
+BENCH_SEEDS = {"quick": 1, "full": 3}
+PARETO_POINTS = {"quick": 12, "full": 30}
 
 
-def section_calibration(out, quick, progress, results) -> dict:
-    from formulations.paper.calibration import calibrate
+@dataclass(frozen=True)
+class Study:
+    """What every section sees: the output folder, the budget, the operating point and earlier results."""
 
+    out: Path
+    budget: str                 # "quick" or "full"
+    point: OperatingPoint
+    progress: bool
+    results: dict
+
+
+def section_calibration(s: Study) -> dict:
     cal = calibrate()
     return {**cal.as_dict(), "cost": cal.cost}
 
 
-def section_networks(out, quick, progress, results) -> dict:
-    from formulations.paper.presets import PRESETS, degrees, derived_coefficients, expression_text, printed_disagreements
-
+def section_networks(s: Study) -> dict:
     rows = []
     for name, text in PRESETS.items():
         coeffs = derived_coefficients(name)
         rows.append({"name": name, "netlist": text, "degrees": degrees(coeffs),
                      "coefficients": {k: expression_text(v) for k, v in coeffs.items()},
                      "printed_disagreements": printed_disagreements(name)})
-    return {"networks": rows}
+    return {"networks": rows, "paper_values": _paper_values(s.point), "road": _road_constants(s.point)}
 
 
-def section_bench(out, quick, progress, results) -> dict:
-    from formulations.paper.presets import PRESETS
+def _paper_values(point: OperatingPoint) -> dict:
+    """The paper's Table 2 values in our SI model: their resistors as dampers, their RMS against Table 3."""
+    k = point.motor_constant
+    resistors = [v["R"] for v in paper.TABLE2_SI.values()]
+    rms = {}
+    for name, values in paper.TABLE2_SI.items():
+        problem = table2_problem(name, point)
+        r = problem.rms([math.log10(values[n]) for n in problem.names])
+        rms[name] = None if r is None else {key: float(r[key]) for key in ("BA", "SWS", "DTL")}
+    return {"motor_constant": k, "R_ohm": [min(resistors), max(resistors)],
+            "R_as_damper_Ns_per_m": [k / max(resistors), k / min(resistors)], "rms": rms,
+            "table3": {n: paper.TABLE3[n] for n in paper.TABLE2_SI}, "table3_Z0": paper.TABLE3["Z0"]}
 
-    from . import bench
 
-    d = out / "bench"
+def _road_constants(point: OperatingPoint) -> dict:
+    road = point.road
+    return {"lower_wavenumber_per_m": road.lower_wavenumber_per_m,
+            "reference_wavenumber_per_m": road.reference_wavenumber_per_m,
+            "two_pi_n00": 2 * math.pi * road.lower_wavenumber_per_m}
+
+
+def section_bench(s: Study) -> dict:
+    d = s.out / "bench"
     d.mkdir(parents=True, exist_ok=True)
-    seeds = 1 if quick else 3
-    records = bench.run_all(list(PRESETS), bench.DEFAULT_SOLVERS, seeds, d, progress=progress)
+    seeds = BENCH_SEEDS[s.budget]
+    records = bench.run_all(list(PRESETS), bench.DEFAULT_SOLVERS, seeds, d, progress=s.progress, point=s.point)
     summ = bench.summary(records)
     figs = bench.profiles(records, d)
     (d / "summary.md").write_text(bench.markdown(summ))
-    return {"summary": summ, "figures": {k: str(Path(v).relative_to(out)) for k, v in figs.items()},
+    return {"summary": summ, "figures": {k: str(Path(v).relative_to(s.out)) for k, v in figs.items()},
             "seeds": seeds, "runs": len(records)}
 
 
-def section_table2(out, quick, progress, results) -> dict:
-    from . import table2 as t2
-
-    records = _bench_records(out)
-    try:
-        from formulations.passivity import verdict_for_values
-    except ImportError:
-        verdict_for_values = None
-    rows = t2.table2(out / "table2", records=records, passivity=verdict_for_values, progress=progress)
-    extra = {}
-    try:
-        from formulations.problems.retuned import best_damper
-
-        extra["z0_star"] = best_damper()
-    except ImportError:
-        pass
-    return {"rows": rows, "markdown": (out / "table2" / "table2.md").read_text(), **extra}
+def section_table2(s: Study) -> dict:
+    records = RunStore(s.out / "bench" / "runs.jsonl").all()
+    rows = t2.table2(s.out / "table2", records=records, progress=s.progress, point=s.point)
+    return {"rows": rows, "markdown": (s.out / "table2" / "table2.md").read_text(), "z0_star": best_damper(s.point)}
 
 
-def _bench_records(out) -> list:
-    from .store import RunStore
-
-    return RunStore(out / "bench" / "runs.jsonl").all()
-
-
-def section_passivity_paper(out, quick, progress, results) -> dict:
-    try:
-        from formulations.passivity import paper_report
-    except ImportError:
-        return {"skipped": "formulations.passivity.paper_report not available"}
+def section_passivity_paper(s: Study) -> dict:
     return paper_report()
 
 
-def section_pareto(out, quick, progress, results) -> dict:
-    try:
-        from .pareto import all_fronts
-    except ImportError:
-        return {"skipped": "studies.pareto not available"}
-    return all_fronts(out / "pareto", points=12 if quick else 30, progress=progress)
+def section_pareto(s: Study) -> dict:
+    return all_fronts(s.out / "pareto", points=PARETO_POINTS[s.budget], point=s.point, progress=s.progress)
 
 
-def section_analyses(out, quick, progress, results) -> dict:
-    from formulations.paper import data as paper
-
-    from . import analyses as an
-
-    budget = an.BUDGETS["quick" if quick else "full"]
-    rows = results["table2"]["rows"]
+def section_analyses(s: Study) -> dict:
+    budget = an.BUDGETS[s.budget]
+    point, progress = s.point, s.progress
+    rows = s.results["table2"]["rows"]
     # infeasible networks keep their least-violating design so that Figs. 7-8 can still show them
     designs = {r["network"]: r["values"] for r in rows if r.get("values") and r["network"].startswith("Z")
                and r["network"] != "Z0*"}
     feasible = {r["network"]: r["values"] for r in rows if r.get("feasible") and r["network"] != "Z0*"}
-    d = out / "analyses"
-    parts = {
-        "speed_sweep": lambda: an.speed_sweep(feasible, networks=tuple(feasible), out_dir=d / "speed_sweep",
-                                             progress=progress, **budget["speed_sweep"]),
-        "frequency_responses": lambda: an.frequency_responses(
-            optimised=designs, out_dir=d / "frequency", labels=tuple(k for k in ("Z0", "Z0*", "Z1", "Z3", "Z7")
-                                                                    if k in designs or k.startswith("Z0")),
-            **budget["frequency_responses"]),
-        "equivalent_damping_ratio": lambda: an.equivalent_damping_ratio(
+    d = s.out / "analyses"
+    parts = (
+        ("speed_sweep", lambda: an.speed_sweep(
+            feasible, networks=tuple(feasible), out_dir=d / "speed_sweep", reference_speed=point.speed_m_s,
+            point=point, progress=progress, **budget["speed_sweep"])),
+        ("frequency_responses", lambda: an.frequency_responses(
+            optimised=designs, out_dir=d / "frequency", point=point,
+            labels=tuple(k for k in ("Z0", "Z0*", "Z1", "Z3", "Z7") if k in designs or k.startswith("Z0")),
+            **budget["frequency_responses"])),
+        ("equivalent_damping_ratio", lambda: an.equivalent_damping_ratio(
             designs, networks=tuple(k for k in ("Z1", "Z3", "Z7") if k in designs), out_dir=d / "damping_ratio",
-            **budget["equivalent_damping_ratio"]),
-        "sensitivity_maps": lambda: an.sensitivity_maps(designs["Z7"], out_dir=d / "sensitivity", progress=progress,
-                                                       **budget["sensitivity_maps"]),
-        "sensitivity_maps_paper_box": lambda: an.sensitivity_maps(
-            paper.TABLE2_SI["Z7"], out_dir=d / "sensitivity_paper",
-            progress=progress, **budget["sensitivity_maps"]),
-        "time_domain": lambda: an.time_domain(optimised=designs, out_dir=d / "time_domain", progress=progress,
-                                             **budget["time_domain"]),
-        "motor_constant_study": lambda: an.motor_constant_study(out_dir=d / "motor_constant", progress=progress,
-                                                               **budget["motor_constant_study"]),
-    }
-    results_ = {name: _relative(fn(), out) for name, fn in parts.items()}
+            point=point, **budget["equivalent_damping_ratio"])),
+        ("sensitivity_maps", lambda: an.sensitivity_maps(
+            designs["Z7"], out_dir=d / "sensitivity", point=point, progress=progress, **budget["sensitivity_maps"])),
+        ("sensitivity_maps_paper_box", lambda: an.sensitivity_maps(
+            paper.TABLE2_SI["Z7"], out_dir=d / "sensitivity_paper", point=point, progress=progress,
+            **budget["sensitivity_maps"])),
+        ("time_domain", lambda: an.time_domain(
+            optimised=designs, out_dir=d / "time_domain", point=point, progress=progress, **budget["time_domain"])),
+        ("motor_constant_study", lambda: an.motor_constant_study(
+            out_dir=d / "motor_constant", point=point, progress=progress, **budget["motor_constant_study"])),
+    )
+    out = {name: _relative(json.loads(dumps(fn())), s.out) for name, fn in parts}
     shown_infeasible = sorted(set(designs) - set(feasible))
     if shown_infeasible:
         note = (f"{', '.join(shown_infeasible)} have no feasible design (see Table 2); they are shown at their "
-                "least-violating designs, which are all but undamped.")
+                "least-violating designs.")
         for key in ("frequency_responses", "equivalent_damping_ratio"):
-            results_[key].setdefault("findings", []).insert(0, note)
-    return results_
+            out[key].setdefault("findings", []).insert(0, note)
+    return out
+
+
+#: the sections in the order they run and the report follows
+SECTIONS = (
+    ("calibration", section_calibration),
+    ("networks", section_networks),
+    ("bench", section_bench),
+    ("table2", section_table2),
+    ("passivity_paper", section_passivity_paper),
+    ("pareto", section_pareto),
+    ("analyses", section_analyses),
+)
+SECTION_NAMES = tuple(name for name, _ in SECTIONS)
+
+
+def run_study(out_dir="results", full: bool = False, point: OperatingPoint | None = None, progress: bool = True,
+              fresh: bool = False) -> Path:
+    """Run (or resume) every section and write the report; returns the report path.
+
+    ``full`` selects the full budget (more bench seeds, finer fronts and grids); ``point`` is the
+    operating point of every section (default :meth:`OperatingPoint.at`).
+    """
+    point = OperatingPoint.at() if point is None else point
+    budget = "full" if full else "quick"
+    out = Path(out_dir)
+    (out / "checkpoints").mkdir(parents=True, exist_ok=True)
+    results: dict = {}
+    stamp = {"budget": budget, "operating_point": point.to_dict()}
+    bar = tqdm(SECTIONS, desc="study", unit="section", disable=not progress)
+    for name, section in bar:
+        bar.set_postfix_str(name)
+        path = out / "checkpoints" / f"{name}.json"
+        if path.exists() and not fresh:
+            saved = json.loads(path.read_text())
+            if saved.get("study") == stamp:
+                results[name] = saved
+                continue
+        t0 = time.perf_counter()
+        payload = section(Study(out, budget, point, progress, results))
+        # the checkpoint's JSON is the result: the report never sees objects a resumed run would not
+        results[name] = json.loads(dumps({**payload, "wall_s": time.perf_counter() - t0, "study": stamp}))
+        path.write_text(json.dumps(results[name], indent=2))
+    report = out / "report.md"
+    report.write_text(render(results, full))
+    return report
 
 
 def _relative(obj, root: Path):

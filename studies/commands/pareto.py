@@ -6,6 +6,7 @@ import sys
 
 from tqdm import tqdm
 
+from formulations.paper.presets import PRESETS
 from formulations.problems.pareto import pareto_problem
 from studies import pareto as P
 from studies.options import (UsageError, add_network_args, add_operating_point_args, emit, int_at_least,
@@ -53,6 +54,8 @@ def _stem(args) -> str:
 def run(args):
     if args.peer and (args.passive or args.all):
         raise UsageError("--peer needs --network or --netlist")
+    if args.network and args.network not in PRESETS:
+        raise UsageError(f"unknown preset {args.network!r}; known: {', '.join(PRESETS)} (or use --netlist)")
     point = operating_point_from(args)
     progress = not args.no_progress
     common = dict(points=args.points, point=point, n_starts=args.starts, seed=args.seed, progress=progress,

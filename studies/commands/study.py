@@ -1,28 +1,40 @@
 """``hmdv study``: the main job, writing ``results/report.md``."""
 from __future__ import annotations
 
-from studies.options import emit
+from studies.analyses import BUDGETS
+from studies.options import add_operating_point_args, emit, operating_point_from
+from studies.study import BENCH_SEEDS, PARETO_POINTS, SECTION_NAMES, run_study
+
+
+def _budget_help(name: str) -> str:
+    motor = BUDGETS[name]["motor_constant_study"]["networks"]
+    seeds = BENCH_SEEDS[name]
+    return (f"{seeds} bench seed{'s' if seeds > 1 else ''}, {PARETO_POINTS[name]}-point fronts, "
+            f"{'finer' if name == 'full' else 'coarse'} grids, the motor-constant sweep over "
+            f"{'all nine networks' if len(motor) == 9 else ', '.join(motor)}")
 
 
 def register(sub):
     p = sub.add_parser("study", help="run every analysis and write the report (the main job)",
                        description="Calibration, networks, solver bench, Tables 2-3, positive-real checks, "
                                    "Pareto fronts and the paper's remaining analyses, written to OUT/report.md. "
-                                   "Finished sections are checkpointed in OUT/checkpoints and reused.")
-    p.add_argument("--out", default="results", metavar="DIR")
+                                   "Finished sections are checkpointed in OUT/checkpoints and reused when they "
+                                   "were computed at the same operating point and budget.")
+    p.add_argument("--out", default="results", metavar="DIR", help="output directory (default results)")
     budget = p.add_mutually_exclusive_group()
-    budget.add_argument("--quick", dest="quick", action="store_true", default=True,
-                        help="default budget: under 15 minutes on 2 cores")
-    budget.add_argument("--full", dest="quick", action="store_false", help="full budget (more seeds, finer grids)")
+    budget.add_argument("--quick", dest="full", action="store_false", default=False,
+                        help=f"the default budget, as `make study` runs it: {_budget_help('quick')}")
+    budget.add_argument("--full", dest="full", action="store_true",
+                        help=f"the full budget: {_budget_help('full')}")
+    add_operating_point_args(p)
     p.add_argument("--fresh", action="store_true", help="ignore checkpoints and recompute everything")
-    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars on stderr")
     p.add_argument("--json", action="store_true", help="print {report, sections}")
     p.set_defaults(func=run)
 
 
 def run(args):
-    from studies.study import SECTIONS, run_study
-
-    report = run_study(args.out, args.quick, not args.no_progress, args.fresh)
-    emit(args, {"report": str(report), "sections": list(SECTIONS)}, f"report written to {report}")
+    report = run_study(args.out, full=args.full, point=operating_point_from(args), progress=not args.no_progress,
+                       fresh=args.fresh)
+    emit(args, {"report": str(report), "sections": list(SECTION_NAMES)}, f"report written to {report}")
     return 0
