@@ -23,8 +23,8 @@ INTRO = """# hmdv-bridge study report
 This report re-implements "Optimal design and dynamic performance analysis of HMDV suspension
 based on bridge network" (Yang et al., Acta Mech. Sin. 41, 524208, 2025) in SI units and
 shows every number of the paper beside what the model gives. RMS values are H2 norms from
-Lyapunov equations; optima come from {solvers}. The paper's own element values are also
-evaluated in the model.
+Lyapunov equations; optima come from {solvers}. The paper's own element values are
+also evaluated in the model.
 
 Budget: {budget}. Regenerate with `make study` (or `hmdv study --out results{flag}`).
 """
@@ -145,10 +145,12 @@ def _bench(b) -> str:
 
 
 def _passivity(section) -> str:
+    if not section:
+        return ""
     lines = ["# Positive-real verification"]
     if section and "markdown" in section:
         lines += ["", section["markdown"]]
-    elif section:
+    else:
         lines += ["", "```json", dumps({k: v for k, v in section.items() if k not in ("wall_s", "study")}), "```"]
     return "\n".join(lines)
 
