@@ -150,12 +150,6 @@ def add_operating_point_args(parser, speed: bool = True, box: bool = False):
     return g
 
 
-def add_road_args(parser, speed: bool = True):
-    # shim until studies/commands/pareto.py (another helper's) moves to add_operating_point_args;
-    # it only keeps `hmdv` importable meanwhile: delete at merge
-    return add_operating_point_args(parser, speed=speed)
-
-
 def operating_point_from(args) -> OperatingPoint:
     """The operating point of the parsed options (unset ones take :mod:`formulations.defaults`)."""
     box = getattr(args, "box", None)
