@@ -178,6 +178,7 @@ def test_nsga2_peer_feasible_nondominated():
         assert_feasible_in_model(g.points, "Z7")
 
 
+@pytest.mark.dask
 def test_protection_on_dask_local_cluster():
     """The protection solves pickle to Dask workers and come back."""
     with P.dask_client(None, n_workers=1) as client:

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 import sympy as sp
 
-import studies.cli
 from formulations.errors import InputError
 from formulations.model.netlist import Netlist
 from formulations.passivity import (AdmittanceCoefficients, AlgebraicResult, Defect, Finding, KypResult, Reason,

@@ -16,7 +16,7 @@ from scipy.optimize import minimize_scalar
 from formulations.h2.lyapunov import evaluate
 from formulations.model.quartercar import OUTPUTS, QuarterCar
 from formulations.model.road import Road
-from formulations.paper.data import TABLE3, TABLE4_10MS, TABLE5_30MS
+from formulations.paper.data import TABLES_BY_SPEED_M_S
 from formulations.model.vehicle import Vehicle
 
 #: search interval for c_pas in N s/m
@@ -37,7 +37,7 @@ class Calibration:
 
 def paper_baseline_rows() -> dict[float, dict[str, float]]:
     """The paper's Z0 rows, keyed by speed in m/s."""
-    return {10.0: TABLE4_10MS["Z0"], 20.0: TABLE3["Z0"], 30.0: TABLE5_30MS["Z0"]}
+    return {speed: table["Z0"] for speed, table in TABLES_BY_SPEED_M_S.items()}
 
 
 def _log_model(c: float, rows, vehicle: Vehicle) -> np.ndarray:

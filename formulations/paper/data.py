@@ -123,6 +123,9 @@ TABLE5_30MS: dict[str, dict[str, float]] = {
     "Z7": {"BA": 1.6011, "SWS": 0.0135, "DTL": 1341.40},
 }
 
+#: Tables 3-5 by the speed (m/s) they were printed for.
+TABLES_BY_SPEED_M_S: dict[float, dict[str, dict[str, float]]] = {10.0: TABLE4_10MS, 20.0: TABLE3, 30.0: TABLE5_30MS}
+
 #: Table 6, (low, high) ranges of the Z7 elements in paper units (mF, mH, ohm):
 #: each is the Table 2 value of Z7 times 0.5 and 1.5.
 TABLE6_mF_mH: dict[str, tuple[float, float]] = {

@@ -26,9 +26,9 @@ from solvers import SOLVERS
 from ..runs import record
 
 #: the speeds of the paper's Tables 4, 3 and 5, m/s
-PAPER_SPEEDS_M_S = (10.0, 20.0, 30.0)
+PAPER_SPEEDS_M_S = tuple(paper.TABLES_BY_SPEED_M_S)
 #: the paper's Tables 3-5 by speed
-PAPER_BY_SPEED = dict(zip(PAPER_SPEEDS_M_S, (paper.TABLE4_10MS, paper.TABLE3, paper.TABLE5_30MS)))
+PAPER_BY_SPEED = paper.TABLES_BY_SPEED_M_S
 UNITS = {"BA": "m/s²", "SWS": "m", "DTL": "N"}
 
 #: keyword arguments of each analysis for the two budgets (see the notes of :mod:`studies.analyses`)

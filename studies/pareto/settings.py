@@ -19,5 +19,5 @@ DOMINANCE_RTOL = 1e-6
 #: relative tolerance below which a repair solve is not worth it
 REPAIR_RTOL = 1e-7
 #: printed RMS per speed: the paper's points on the plots
-PRINTED = {20.0: paper.TABLE3, 10.0: paper.TABLE4_10MS, 30.0: paper.TABLE5_30MS}
+PRINTED = paper.TABLES_BY_SPEED_M_S
 NETWORKS = tuple(PRESETS)
