@@ -23,13 +23,13 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from .codes import Defect, Finding, reason_text
+from .codes import Defect, Finding, FindingsMixin
 from .polynomials import QQ, S, even_part_in_x, is_hurwitz, mirror, roots_in_open_interval, scale_variable
 from .rational import Admittance
 
 
 @dataclass(frozen=True)
-class AlgebraicResult:
+class AlgebraicResult(FindingsMixin):
     """The exact verdict with its evidence.
 
     Attributes
@@ -53,23 +53,13 @@ class AlgebraicResult:
     even_poly: tuple[float, ...]
 
     @property
-    def ok(self) -> bool:
-        return not self.findings
-
-    @property
-    def codes(self) -> tuple[Defect, ...]:
-        return tuple(f.code for f in self.findings)
-
-    @property
     def lossless(self) -> bool:
         """Re Y(jw) = 0 for every w (a pure LC function)."""
         return not any(self.even_poly)
 
     @property
     def reason(self) -> str:
-        if self.findings:
-            return reason_text(self.findings)
-        return "strictly positive real" if self.strict else "positive real, not strictly"
+        return self._reason("strictly positive real" if self.strict else "positive real, not strictly")
 
     def to_dict(self) -> dict:
         return {"ok": self.ok, "strict": self.strict, "min_even_poly": self.min_even_poly,

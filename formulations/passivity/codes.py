@@ -39,6 +39,24 @@ def reason_text(findings: tuple[Finding, ...]) -> str:
     return "; ".join(f.message for f in findings)
 
 
+class FindingsMixin:
+    """What every method result derives from its ``findings``: the vote, the codes, the reason."""
+
+    findings: tuple[Finding, ...]
+
+    @property
+    def ok(self) -> bool:
+        """The method says positive real: it found no defect."""
+        return not self.findings
+
+    @property
+    def codes(self) -> tuple[Defect, ...]:
+        return tuple(f.code for f in self.findings)
+
+    def _reason(self, when_ok: str) -> str:
+        return reason_text(self.findings) if self.findings else when_ok
+
+
 class Reason(str, Enum):
     """Why the combined verdict says what it says."""
 

@@ -32,7 +32,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .codes import Defect, Finding, reason_text
+from .codes import Defect, Finding, FindingsMixin
 from .realisation import Realisation
 from .rational import Split
 
@@ -80,7 +80,7 @@ class RealisationFacts:
 
 
 @dataclass(frozen=True)
-class KypResult:
+class KypResult(FindingsMixin):
     """The KYP verdict with its evidence.
 
     Attributes
@@ -112,15 +112,12 @@ class KypResult:
 
     @property
     def feasible(self) -> bool:
-        return not self.findings
-
-    @property
-    def codes(self) -> tuple[Defect, ...]:
-        return tuple(f.code for f in self.findings)
+        """The LMI is feasible (the KYP name for :attr:`ok`)."""
+        return self.ok
 
     @property
     def reason(self) -> str:
-        return reason_text(self.findings) if self.findings else "LMI feasible"
+        return self._reason("LMI feasible")
 
     @property
     def gain_scale(self) -> float | None:

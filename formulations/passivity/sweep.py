@@ -22,7 +22,7 @@ import mpmath
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .codes import Defect, Finding, reason_text
+from .codes import Defect, Finding, FindingsMixin
 from .polynomials import mp_roots, scale_variable, to_mpf
 from .rational import Admittance
 
@@ -36,7 +36,7 @@ DPS = 40
 
 
 @dataclass(frozen=True)
-class SweepResult:
+class SweepResult(FindingsMixin):
     """The sweep's verdict with its evidence.
 
     Attributes
@@ -59,16 +59,8 @@ class SweepResult:
     points: int
 
     @property
-    def ok(self) -> bool:
-        return not self.findings
-
-    @property
-    def codes(self) -> tuple[Defect, ...]:
-        return tuple(f.code for f in self.findings)
-
-    @property
     def reason(self) -> str:
-        return reason_text(self.findings) if self.findings else "Re Y >= 0 on the grid, poles admissible"
+        return self._reason("Re Y >= 0 on the grid, poles admissible")
 
     def to_dict(self) -> dict:
         return {"ok": self.ok, "reason": self.reason, "min_re": self.min_re, "at_omega": self.at_omega,
