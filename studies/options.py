@@ -160,19 +160,19 @@ def operating_point_from(args) -> OperatingPoint:
 
 
 # -- output --------------------------------------------------------------------------------------
-def _plain(x):
+def jsonable(x):
     """JSON-able copy: numpy scalars and arrays become Python, inf and NaN become null, typed results
     their ``to_dict()``."""
     if hasattr(x, "to_dict") and not isinstance(x, type):
-        return _plain(x.to_dict())
+        return jsonable(x.to_dict())
     if isinstance(x, dict):
-        return {str(k): _plain(v) for k, v in x.items()}
+        return {str(k): jsonable(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [_plain(v) for v in x]
+        return [jsonable(v) for v in x]
     if isinstance(x, np.ndarray):
-        return _plain(x.tolist())
+        return jsonable(x.tolist())
     if isinstance(x, np.generic):
-        return _plain(x.item())
+        return jsonable(x.item())
     if isinstance(x, float) and not math.isfinite(x):
         return None
     if isinstance(x, Path):
@@ -182,7 +182,7 @@ def _plain(x):
 
 def dumps(payload, indent: int | None = 2) -> str:
     """The one JSON encoder of the project: inf and NaN are ``null`` everywhere, output is strict JSON."""
-    return json.dumps(_plain(payload), indent=indent, allow_nan=False)
+    return json.dumps(jsonable(payload), indent=indent, allow_nan=False)
 
 
 def write_json(path, payload) -> Path:

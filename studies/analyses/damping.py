@@ -9,7 +9,7 @@ from formulations.analysis import responses as resp
 from formulations.operating_point import OperatingPoint
 from formulations.paper import data as paper
 from formulations.paper.presets import resolve
-from solvers.result import jsonable
+from ..options import jsonable
 
 from .common import _figure, _out, _point, _point_provenance, _write_csv
 

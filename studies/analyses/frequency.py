@@ -8,7 +8,7 @@ import numpy as np
 from formulations.analysis import responses as resp
 from formulations.model.quartercar import OUTPUTS
 from formulations.operating_point import OperatingPoint
-from solvers.result import jsonable
+from ..options import jsonable
 
 from .common import _figure, _model_provenance, _out, _point, _point_provenance, _write_csv, build_models
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from formulations.operating_point import OperatingPoint
 from formulations.problems.retuned import best_damper
-from solvers.result import jsonable
+from ..options import jsonable
 
 from ..problems import table2_problem
 from .common import (Optimum, _figure, _out, _point, _point_provenance, _progress, _solver_name, _write_csv,

@@ -9,7 +9,7 @@ from formulations.analysis import responses as resp
 from formulations.model.quartercar import OUTPUTS, QuarterCar
 from formulations.operating_point import OperatingPoint
 from formulations.paper.presets import resolve
-from solvers.result import jsonable
+from ..options import jsonable
 
 from .common import UNITS, _baseline, _figure, _out, _point, _point_provenance, _progress, _rms, _write_csv
 

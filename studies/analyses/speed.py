@@ -8,7 +8,7 @@ from formulations.model.quartercar import OUTPUTS, QuarterCar
 from formulations.operating_point import OperatingPoint
 from formulations.paper.presets import resolve
 from formulations.problems.retuned import best_damper
-from solvers.result import jsonable
+from ..options import jsonable
 
 from ..problems import table2_problem
 from .common import (PAPER_BY_SPEED, PAPER_SPEEDS_M_S, _baseline, _feasible, _figure, _out, _point,

@@ -10,7 +10,7 @@ import numpy as np
 from formulations.analysis.simulate import simulate_many
 from formulations.model.quartercar import OUTPUTS
 from formulations.operating_point import OperatingPoint
-from solvers.result import jsonable
+from ..options import jsonable
 
 from .common import (PAPER_BY_SPEED, PAPER_SPEEDS_M_S, UNITS, _figure, _model_provenance, _out, _point,
                      _point_provenance, _progress, _rms, _write_csv, build_models)
