@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields
 
+from formulations.h2.lyapunov import RMS
 from formulations.operating_point import OperatingPoint
 
 #: flat operating-point fields every record has carried since before ``operating_point`` existed
@@ -34,8 +35,8 @@ class RunRecord:
     budget: int | None
     point: OperatingPoint
     values: dict | None
-    rms: dict | None
-    baseline_rms: dict
+    rms: RMS | None
+    baseline_rms: RMS
     J: float | None
     g: tuple | None
     feasible: bool
@@ -82,6 +83,9 @@ class RunRecord:
             known["g"] = tuple(math.inf if v is None else float(v) for v in known["g"])
         known["history"] = tuple(tuple(h) for h in known.get("history") or ())
         known.setdefault("budget", None)
+        for k in ("rms", "baseline_rms"):
+            if known.get(k) is not None:
+                known[k] = RMS.from_dict(known[k])
         extra = {k: v for k, v in d.items()
                  if k not in names and k not in FLAT_POINT_KEYS and k != "operating_point"}
         return cls(point=point, extra=extra, **known)

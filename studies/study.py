@@ -26,7 +26,7 @@ from formulations.problems.table2 import table2_problem
 from . import analyses as an
 from . import bench
 from . import table2 as t2
-from .options import dumps
+from .options import dumps, jsonable
 from .pareto import all_fronts
 from .report import render
 from .store import RunStore
@@ -187,7 +187,7 @@ def run_study(out_dir="results", full: bool = False, point: OperatingPoint | Non
         t0 = time.perf_counter()
         payload = section(Study(out, budget, point, progress, results))
         # the checkpoint's JSON is the result: the report never sees objects a resumed run would not
-        results[name] = json.loads(dumps({**payload, "wall_s": time.perf_counter() - t0, "study": stamp}))
+        results[name] = json.loads(dumps({**jsonable(payload), "wall_s": time.perf_counter() - t0, "study": stamp}))
         path.write_text(json.dumps(results[name], indent=2))
     report = out / "report.md"
     report.write_text(render(results, full))

@@ -89,9 +89,9 @@ def table2(out_dir, solvers=DEFAULT_SOLVERS, networks=tuple(PRESETS), seed=0, re
 def retuned_row(point: OperatingPoint | None = None) -> Table2Row:
     """Z0*: the conventional damper with c chosen by the same problem."""
     z = best_damper(point)
-    return Table2Row(network="Z0*", solver="log grid + bounded Brent (1-D)", values={"c": z["damping_Ns_per_m"]},
-                     rms=z["rms"], J=z["J"] if z["feasible"] else None, feasible=bool(z["feasible"]),
-                     violation=0.0 if z["feasible"] else None, baseline_rms=z["baseline_rms"])
+    return Table2Row(network="Z0*", solver="log grid + bounded Brent (1-D)", values={"c": z.damping_Ns_per_m},
+                     rms=z.rms, J=z.J if z.feasible else None, feasible=z.feasible,
+                     violation=0.0 if z.feasible else None, baseline_rms=z.baseline_rms)
 
 
 def _solve_missing(out, solvers, networks, seed, progress, point) -> list[RunRecord]:

@@ -30,7 +30,7 @@ def main(seed: int, n: int) -> None:
         v = {k: 10 ** rng.uniform(-9, np.log10(UPPER[k[0]])) for k in net.names}
         ex = exact_rms(net, v, q=0.5, with_damping=True)
         try:
-            ours = evaluate(QuarterCar(net), v, Road(noise_intensity=0.5)).as_dict()
+            ours = evaluate(QuarterCar(net), v, Road(noise_intensity=0.5)).to_dict()
         except NotStable:
             ours = None
         undamped = ex is not None and (ex["BA"] > 1e4 or ex["min_damping_ratio"] < 1e-5)

@@ -41,7 +41,7 @@ def random_points(net, n, seed):
 def check(net, values):
     exact = exact_rms(net, values, q=0.5, with_damping=True)
     try:
-        ours = evaluate(QuarterCar(net), values, ROAD).as_dict()
+        ours = evaluate(QuarterCar(net), values, ROAD).to_dict()
     except NotStable:
         ours = None
     if exact is None:
@@ -68,7 +68,7 @@ def test_presets_at_corners_random_points_and_paper_values(name):
 def test_passive_damper_matches_exact():
     for c in (50.0, 860.6, 5000.0):
         exact = exact_rms(None, None, damping=c, q=0.5)
-        ours = evaluate(QuarterCar(None), {"c": c}, ROAD).as_dict()
+        ours = evaluate(QuarterCar(None), {"c": c}, ROAD).to_dict()
         for k in ours:
             assert ours[k] == pytest.approx(exact[k], rel=1e-9)
 

@@ -46,23 +46,23 @@ def _jsonable(d):
 # ------------------------------------------------------------------------------------- Z0*
 def test_best_damper_matches_direct_one_dimensional_search(z0_star):
     road, vehicle = POINT.road, POINT.vehicle
-    assert z0_star["feasible"] and z0_star["J"] < 1.0
+    assert z0_star.feasible and z0_star.J < 1.0
     # direct search 1: a plain log grid over two decades, no refinement
     grid = np.logspace(2, 4, 801)
     pts = [damper_point(c, POINT) for c in grid]
-    feasible = [p for p in pts if p["feasible"]]
-    best_grid = min(feasible, key=lambda p: p["J"])
-    assert z0_star["J"] <= best_grid["J"] + 1e-12
+    feasible = [p for p in pts if p.feasible]
+    best_grid = min(feasible, key=lambda p: p.J)
+    assert z0_star.J <= best_grid.J + 1e-12
     spacing = math.log10(grid[1] / grid[0])
-    assert abs(math.log10(z0_star["damping_Ns_per_m"] / best_grid["damping_Ns_per_m"])) <= spacing
+    assert abs(math.log10(z0_star.damping_Ns_per_m / best_grid.damping_Ns_per_m)) <= spacing
     # direct search 2: DTL falls with c while BA has its minimum below c_pas, so the optimum is
     # the root of BA(c) = BA_pas above c_pas: solve it independently with brentq
     ba_pas = evaluate(QuarterCar(None), {"c": C_PAS}, road, vehicle).BA
     root = optimize.brentq(lambda c: evaluate(QuarterCar(None), {"c": c}, road, vehicle).BA - ba_pas,
                            1.05 * C_PAS, 1e4, xtol=1e-10, rtol=1e-14)
-    assert z0_star["damping_Ns_per_m"] == pytest.approx(root, rel=1e-8)
-    assert z0_star["active"] == ["BA"]
-    _jsonable(z0_star)
+    assert z0_star.damping_Ns_per_m == pytest.approx(root, rel=1e-8)
+    assert z0_star.active == ["BA"]
+    _jsonable(z0_star.to_dict())
 
 
 # ------------------------------------------------------------------------ frequency response
@@ -82,7 +82,7 @@ def test_frequency_response_against_direct_resolvent():
 
 def test_damper_frequency_response_against_newton_equations(z0_star):
     """Per road displacement, Z0* against the three-mass equations solved by hand."""
-    v, c = Vehicle(), z0_star["damping_Ns_per_m"]
+    v, c = Vehicle(), z0_star.damping_Ns_per_m
     f = 6.1
     s = 2j * np.pi * f
     ks, km, kt = v.spring_N_per_m, v.stator_rotor_stiffness_N_per_m, v.tyre_stiffness_N_per_m
@@ -97,7 +97,7 @@ def test_damper_frequency_response_against_newton_equations(z0_star):
 
 
 def test_frequency_responses_analysis(tmp_path, z0_star):
-    models = an.build_models(("Z0", "Z0*", "Z7"), {"Z7": Z7_OPT}, POINT, z0_star["damping_Ns_per_m"])
+    models = an.build_models(("Z0", "Z0*", "Z7"), {"Z7": Z7_OPT}, POINT, z0_star.damping_Ns_per_m)
     out = an.frequency_responses(models, tmp_path, n_freq=30)
     _jsonable(out)
     assert Path(out["files"]["png"]).stat().st_size > 1000
@@ -135,7 +135,7 @@ def test_eq22_check_finds_the_omega4_slips():
 
 def test_equivalent_damping_ratio_analysis(tmp_path, z0_star):
     out = an.equivalent_damping_ratio({"Z7": Z7_OPT}, ("Z1", "Z7"), tmp_path, n_freq=20,
-                                      dampers={"Z0": C_PAS, "Z0*": z0_star["damping_Ns_per_m"]})
+                                      dampers={"Z0": C_PAS, "Z0*": z0_star.damping_Ns_per_m})
     _jsonable(out)
     assert len(out["findings"]) == 4
     # our Z7 acts as a ~1230 N s/m damper: zeta_e ~ 0.23, above the damper Z0*'s 0.215
@@ -154,7 +154,7 @@ def test_batch_rms_agrees_with_pointwise_and_marks_unstable():
     out = resp.batch_rms(model, P)
     assert out.n_unstable == 1 and np.all(np.isnan(out.rms[3])) and not out.stable[3]
     for j in range(3):
-        ref = evaluate(model, dict(zip(names, P[:, j]))).as_dict()
+        ref = evaluate(model, dict(zip(names, P[:, j]))).to_dict()
         assert out.rms[j] == pytest.approx([ref["BA"], ref["SWS"], ref["DTL"]], rel=1e-7)
 
 
@@ -197,7 +197,7 @@ def test_discretise_stationary_matches_van_loan():
 
 
 def test_time_domain_agrees_with_h2(tmp_path, z0_star):
-    models = an.build_models(("Z0", "Z0*", "Z7"), {"Z7": Z7_OPT}, POINT, z0_star["damping_Ns_per_m"])
+    models = an.build_models(("Z0", "Z0*", "Z7"), {"Z7": Z7_OPT}, POINT, z0_star.damping_Ns_per_m)
     out = an.time_domain(models, speeds=(20.0,), out_dir=tmp_path, duration_s=80.0, dt_s=4e-3, seed=5,
                          progress=False)
     _jsonable(out)
@@ -263,7 +263,7 @@ def test_motor_constant_study_small(tmp_path, z0_star):
     out = an.motor_constant_study(("Z7",), [Vehicle().motor_constant, 50.0], tmp_path, solver=_cheap_solver,
                                   progress=False)
     _jsonable(out)
-    assert out["z0_star"]["J"] == pytest.approx(z0_star["J"])
+    assert out["z0_star"]["J"] == pytest.approx(z0_star.J)
     pts = out["networks"]["Z7"]["points"]
     assert len(pts) == 2 and pts[0]["feasible"]
     # a larger motor constant only widens what the network can realise here

@@ -101,7 +101,7 @@ def test_trusted_corners_of_z7_match_exact_reference():
 @pytest.mark.parametrize("damping", [50.0, 860.6, 5000.0])
 def test_passive_damper_matches_exact_reference(damping):
     exact = exact_rms(None, None, damping=damping, q=ROAD.noise_intensity)
-    ours = hc.evaluate_casadi(QuarterCar(None), {"c": damping}, ROAD, VEHICLE).as_dict()
+    ours = hc.evaluate_casadi(QuarterCar(None), {"c": damping}, ROAD, VEHICLE).to_dict()
     graph = np.array(hc.rms_function(QuarterCar(None), VEHICLE, ROAD)([damping])).ravel()
     for i, k in enumerate(("BA", "SWS", "DTL")):
         assert ours[k] == pytest.approx(exact[k], rel=1e-9)

@@ -37,7 +37,7 @@ def assert_nondominated(points):
 
 
 def baseline_rms(speed=20.0):
-    return evaluate(QuarterCar(None), {"c": DEFAULT_BASELINE_DAMPING_NS_PER_M}, Road(speed_m_s=speed)).as_dict()
+    return evaluate(QuarterCar(None), {"c": DEFAULT_BASELINE_DAMPING_NS_PER_M}, Road(speed_m_s=speed)).to_dict()
 
 
 def assert_feasible_in_model(points, netlist, speed=20.0):
@@ -51,7 +51,7 @@ def assert_feasible_in_model(points, netlist, speed=20.0):
             if netlist is not None:
                 lo, hi = ElementBox.named("paper").bounds(name)
                 assert lo * (1 - 1e-12) <= v <= hi * (1 + 1e-12), (name, v)
-        r = evaluate(model, p["values"], Road(speed_m_s=speed)).as_dict()   # raises NotStable if unstable
+        r = evaluate(model, p["values"], Road(speed_m_s=speed)).to_dict()   # raises NotStable if unstable
         assert r["SWS"] <= base["SWS"], (r["SWS"], base["SWS"])
         for k in ("BA", "SWS", "DTL"):
             assert math.isclose(r[k], p["rms"][k], rel_tol=1e-9)
@@ -111,7 +111,7 @@ def test_conventional_front_monotone_exact_and_feasible(conventional):
     # exact: no damper of a much finer sweep does better at the same BA limit (beyond rounding)
     base = pp.baseline()
     cs = np.logspace(2, 4, 1500)
-    R = [evaluate(QuarterCar(None), {"c": c}, Road()).as_dict() for c in cs]
+    R = [evaluate(QuarterCar(None), {"c": c}, Road()).to_dict() for c in cs]
     R = [r for r in R if r["SWS"] <= base["SWS"]]
     for p in pts:
         best = min((r["DTL"] for r in R if r["BA"] <= p.eps_BA), default=np.inf)

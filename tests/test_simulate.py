@@ -9,7 +9,7 @@ from formulations.analysis.simulate import simulate
 
 def _agree(model, params, point, seed):
     sim = simulate(model, params, point, duration_s=400.0, dt_s=2e-3, seed=seed)
-    h2 = evaluate(model, params, point.road, point.vehicle).as_dict()
+    h2 = evaluate(model, params, point.road, point.vehicle).to_dict()
     mc, se = sim.rms(), sim.rms_standard_error()
     for k in h2:
         # 4 standard errors: fails on a wrong model, passes on noise
@@ -32,6 +32,6 @@ def test_simulation_detects_a_wrong_variance():
     """The statistical check must be able to fail: a 10% error is far outside 4 standard errors."""
     model, params, point = QuarterCar(None), {"c": 1500.0}, OperatingPoint.at()
     sim = simulate(model, params, point, duration_s=400.0, dt_s=2e-3, seed=3)
-    h2 = evaluate(model, params, point.road, point.vehicle).as_dict()
+    h2 = evaluate(model, params, point.road, point.vehicle).to_dict()
     se = sim.rms_standard_error()
     assert all(abs(sim.rms()[k] - 1.1 * h2[k]) > 4 * se[k] for k in h2)

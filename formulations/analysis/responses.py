@@ -273,7 +273,7 @@ def batch_rms(model: QuarterCar, P, point: OperatingPoint | None = None,
     names = model.parameter_names
     for j in np.flatnonzero(middle):
         try:
-            out[j] = list(h2.evaluate(model, dict(zip(names, P[:, j])), road, vehicle).as_dict().values())
+            out[j] = list(h2.evaluate(model, dict(zip(names, P[:, j])), road, vehicle).to_dict().values())
         except h2.NotStable:
             out[j] = np.nan
     t3 = time.perf_counter()

@@ -2,13 +2,14 @@
 from __future__ import annotations
 
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import linalg
 
 from formulations.errors import NotStable
-from formulations.model.quartercar import QuarterCar
+from formulations.model.quartercar import OUTPUTS, QuarterCar
 from formulations.model.road import Road
 from formulations.model.vehicle import Vehicle
 
@@ -22,16 +23,47 @@ SETTLE_RTOL = 1e-7
 REFINE_STEPS = 4
 
 
-@dataclass(frozen=True)
-class RMS:
-    """RMS body acceleration (m/s^2), suspension working space (m) and dynamic tyre load (N)."""
+@dataclass(frozen=True, eq=False)
+class RMS(Mapping):
+    """RMS body acceleration (m/s^2), suspension working space (m) and dynamic tyre load (N).
+
+    Also a read-only mapping over :data:`~formulations.model.quartercar.OUTPUTS`, so that code
+    looping over the three outputs reads ``rms[k]``; it equals any mapping with the same items.
+
+    Examples
+    --------
+    >>> r = RMS(1.0, 0.01, 1000.0)
+    >>> r["DTL"], list(r), r == {"BA": 1.0, "SWS": 0.01, "DTL": 1000.0}
+    (1000.0, ['BA', 'SWS', 'DTL'], True)
+    >>> r.ratios(RMS(2.0, 0.02, 500.0)).to_dict()
+    {'BA': 0.5, 'SWS': 0.5, 'DTL': 2.0}
+    """
 
     BA: float
     SWS: float
     DTL: float
 
-    def as_dict(self) -> dict:
-        return {"BA": self.BA, "SWS": self.SWS, "DTL": self.DTL}
+    def __getitem__(self, output: str) -> float:
+        if output not in OUTPUTS:
+            raise KeyError(output)
+        return getattr(self, output)
+
+    def __iter__(self):
+        return iter(OUTPUTS)
+
+    def __len__(self) -> int:
+        return len(OUTPUTS)
+
+    def ratios(self, base: "Mapping[str, float]") -> "RMS":
+        """Each output over the same output of ``base`` (e.g. the conventional suspension)."""
+        return RMS(*(float(self[k] / base[k]) for k in OUTPUTS))
+
+    def to_dict(self) -> dict:
+        return {k: float(self[k]) for k in OUTPUTS}
+
+    @classmethod
+    def from_dict(cls, d: "Mapping[str, float]") -> "RMS":
+        return cls(*(float(d[k]) for k in OUTPUTS))
 
 
 def spectral_abscissa(A: np.ndarray) -> float:
@@ -114,7 +146,7 @@ def evaluate(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehi
 
     Examples
     --------
-    >>> from formulations.model.quartercar import QuarterCar
+    >>> from formulations.model.quartercar import OUTPUTS, QuarterCar
     >>> r = evaluate(QuarterCar(None), {"c": 1500.0})
     >>> 0.5 < r.BA < 3
     True

@@ -44,7 +44,7 @@ def _log_model(c: float, rows, vehicle: Vehicle) -> np.ndarray:
     model = QuarterCar(None)
     out = []
     for speed in rows:
-        r = evaluate(model, {"c": c}, Road(speed_m_s=speed, noise_intensity=1.0), vehicle).as_dict()
+        r = evaluate(model, {"c": c}, Road(speed_m_s=speed, noise_intensity=1.0), vehicle).to_dict()
         out.extend(math.log(r[k]) for k in OUTPUTS)
     return np.array(out)
 
@@ -81,7 +81,7 @@ def calibrate(rows=None, vehicle: Vehicle = Vehicle(), noise_intensity: float | 
     q = math.exp(2 * half_log_q(c))
     out_rows = []
     for speed, paper in rows.items():
-        model = evaluate(QuarterCar(None), {"c": c}, Road(speed_m_s=speed, noise_intensity=q), vehicle).as_dict()
+        model = evaluate(QuarterCar(None), {"c": c}, Road(speed_m_s=speed, noise_intensity=q), vehicle).to_dict()
         out_rows.append({"speed_m_s": speed, "paper": dict(paper), "model": model,
                          "residual_pct": {k: 100 * (model[k] / paper[k] - 1) for k in OUTPUTS}})
     return Calibration(c, q, out_rows, float(best.fun))

@@ -36,8 +36,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from formulations.errors import InputError
+from formulations.h2.lyapunov import RMS
 from formulations.model.netlist import Netlist
-from formulations.model.quartercar import OUTPUTS
 from formulations.operating_point import OperatingPoint
 from formulations.problems.table2 import CONSTRAINTS as TABLE2_CONSTRAINTS
 from formulations.problems.table2 import Table2, table2_problem
@@ -78,26 +78,25 @@ class ParetoProblem:
     def passive(self) -> bool:
         return self.table2.model.network is None
 
-    def baseline(self) -> dict:
+    def baseline(self) -> RMS:
         return self.table2.baseline()
 
     def values(self, x) -> dict:
         return self.table2.values(x)
 
-    def rms(self, x) -> dict | None:
+    def rms(self, x) -> RMS | None:
         return self.table2.rms(x)
 
     # -- the bi-objective problem ----------------------------------------------------------
-    def ratios(self, rms: dict) -> dict:
-        base = self.baseline()
-        return {k: float(rms[k] / base[k]) for k in OUTPUTS}
+    def ratios(self, rms: RMS) -> RMS:
+        return rms.ratios(self.baseline())
 
-    def objectives(self, rms: dict) -> np.ndarray:
+    def objectives(self, rms: RMS) -> np.ndarray:
         """(BA / BA_pas, DTL / DTL_pas)."""
         r = self.ratios(rms)
         return np.array([r[k] for k in OBJECTIVES])
 
-    def constraints(self, rms: dict) -> np.ndarray:
+    def constraints(self, rms: RMS) -> np.ndarray:
         """[SWS / SWS_pas - 1] (<= 0 feasible)."""
         return np.array([self.ratios(rms)["SWS"] - 1.0])
 
@@ -152,7 +151,7 @@ class Scalarised:
     def tag(self) -> str:
         return f"min {self.objective}" + ("" if self.eps_BA is None else f" BA<={self.eps_BA:.6g}")
 
-    def objective_and_constraints(self, rms: dict) -> tuple[float, np.ndarray]:
+    def objective_and_constraints(self, rms: RMS) -> tuple[float, np.ndarray]:
         r = self.problem.ratios(rms)
         g = [r["SWS"] - 1.0]
         if self.eps_BA is not None:

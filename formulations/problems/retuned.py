@@ -21,10 +21,12 @@ relative), so the bisection is what pins c*.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from scipy import optimize
 
+from formulations.h2.lyapunov import RMS
 from formulations.operating_point import OperatingPoint
 from formulations.problems.table2 import CONSTRAINTS, Table2, table2_problem
 
@@ -35,7 +37,79 @@ GRID_POINTS = 241
 BISECTION_STEPS = 60
 
 
-def damper_point(c: float, point: OperatingPoint | None = None) -> dict:
+@dataclass(frozen=True)
+class DamperPoint:
+    """The damper ``c`` in the Table 2 problem: RMS (None where not stable), J, g, violation."""
+
+    damping_Ns_per_m: float
+    rms: RMS | None
+    J: float
+    g: tuple[float, ...]
+    violation: float
+    feasible: bool
+
+    def to_dict(self) -> dict:
+        return {"damping_Ns_per_m": self.damping_Ns_per_m, "rms": None if self.rms is None else self.rms.to_dict(),
+                "J": self.J, "g": list(self.g), "violation": self.violation, "feasible": self.feasible}
+
+
+@dataclass(frozen=True)
+class RetunedDamper:
+    """Z0*: the best damper, with its ratios to the baseline and what produced it."""
+
+    best: DamperPoint
+    baseline_rms: RMS
+    point: OperatingPoint
+    n_evals: int
+    grid_points: int
+
+    @property
+    def damping_Ns_per_m(self) -> float:
+        return self.best.damping_Ns_per_m
+
+    @property
+    def rms(self) -> RMS | None:
+        return self.best.rms
+
+    @property
+    def J(self) -> float:
+        return self.best.J
+
+    @property
+    def feasible(self) -> bool:
+        return self.best.feasible
+
+    @property
+    def ratios(self) -> RMS | None:
+        return None if self.rms is None else self.rms.ratios(self.baseline_rms)
+
+    @property
+    def active(self) -> list[str]:
+        """Constraints within 1e-9 of active."""
+        return [k for k, v in zip(CONSTRAINTS, self.best.g) if abs(v) <= 1e-9]
+
+    @property
+    def damping_ratio(self) -> float:
+        v = self.point.vehicle
+        return self.damping_Ns_per_m / (2 * math.sqrt(v.spring_N_per_m * v.sprung_mass_kg))
+
+    def to_dict(self) -> dict:
+        p = self.point
+        return {
+            "damping_Ns_per_m": self.damping_Ns_per_m, "rms": None if self.rms is None else self.rms.to_dict(),
+            "J": self.J, "feasible": self.feasible,
+            "ratios": None if self.ratios is None else self.ratios.to_dict(),
+            "g": dict(zip(CONSTRAINTS, self.best.g)), "baseline_rms": self.baseline_rms.to_dict(),
+            "active": self.active, "damping_ratio": self.damping_ratio, "n_evals": self.n_evals,
+            "provenance": {"network": "Z0*", "speed_m_s": p.speed_m_s, "noise_intensity": p.noise_intensity,
+                           "baseline_damping_Ns_per_m": p.baseline_damping_Ns_per_m,
+                           "bounds_Ns_per_m": list(p.box.bounds("c")), "operating_point": p.to_dict(),
+                           "grid_points": self.grid_points,
+                           "method": "log grid + bounded scalar + boundary bisection"},
+        }
+
+
+def damper_point(c: float, point: OperatingPoint | None = None) -> DamperPoint:
     """RMS, J, constraint values and feasibility of the damper ``c`` in the Table 2 problem."""
     return _Evaluator(table2_problem(None, point))(math.log10(c))
 
@@ -46,21 +120,17 @@ class _Evaluator:
     def __init__(self, problem: Table2):
         self.problem, self.cache, self.n_evals = problem, {}, 0
 
-    def __call__(self, x: float) -> dict:
+    def __call__(self, x: float) -> DamperPoint:
         x = float(x)
         if x not in self.cache:
             self.n_evals += 1
             rms = self.problem.rms([x])
-            rms = None if rms is None else {k: float(v) for k, v in rms.items()}
             if rms is None:
-                self.cache[x] = {"damping_Ns_per_m": 10.0 ** x, "rms": None, "J": math.inf,
-                                 "g": [math.inf] * len(CONSTRAINTS), "violation": math.inf, "feasible": False}
+                self.cache[x] = DamperPoint(10.0 ** x, None, math.inf, (math.inf,) * len(CONSTRAINTS), math.inf, False)
             else:
                 J, g = self.problem.objective_and_constraints(rms)
-                violation = float(np.sum(np.maximum(g, 0.0)))
-                self.cache[x] = {"damping_Ns_per_m": 10.0 ** x, "rms": rms, "J": float(J),
-                                 "g": [float(v) for v in g], "violation": violation,
-                                 "feasible": bool(np.all(g <= 0.0))}
+                self.cache[x] = DamperPoint(10.0 ** x, rms, float(J), tuple(float(v) for v in g),
+                                            float(np.sum(np.maximum(g, 0.0))), bool(np.all(g <= 0.0)))
         return self.cache[x]
 
 
@@ -70,14 +140,14 @@ def _boundary(ev: _Evaluator, x_in: float, x_out: float) -> float:
         mid = 0.5 * (x_in + x_out)
         if mid in (x_in, x_out):
             break
-        if ev(mid)["feasible"]:
+        if ev(mid).feasible:
             x_in = mid
         else:
             x_out = mid
     return x_in
 
 
-def best_damper(point: OperatingPoint | None = None, grid_points: int = GRID_POINTS) -> dict:
+def best_damper(point: OperatingPoint | None = None, grid_points: int = GRID_POINTS) -> RetunedDamper:
     """Z0*, the damper that minimises DTL/DTL_pas subject to BA, SWS (and DTL) <= Z0's.
 
     Parameters
@@ -91,58 +161,45 @@ def best_damper(point: OperatingPoint | None = None, grid_points: int = GRID_POI
 
     Returns
     -------
-    dict
-        ``damping_Ns_per_m``, ``rms`` (BA, SWS, DTL), ``J`` (= DTL/DTL_pas), ``feasible``, plus
-        ``ratios`` to the baseline, ``g``, ``baseline_rms``, ``active`` (names of the constraints
-        within 1e-9 of active), ``n_evals`` and ``provenance``.
+    RetunedDamper
+        ``damping_Ns_per_m``, ``rms`` (BA, SWS, DTL), ``J`` (= DTL/DTL_pas), ``feasible``,
+        ``ratios`` to the baseline, ``active`` constraints, ``damping_ratio``, ``n_evals``; its
+        ``to_dict()`` adds ``g``, ``baseline_rms`` and ``provenance``.
 
     Examples
     --------
     >>> z = best_damper()
-    >>> z["feasible"] and z["J"] < 1.0
+    >>> z.feasible and z.J < 1.0
     True
     """
     problem = table2_problem(None, point)
-    point, vehicle = problem.point, problem.vehicle
+    point = problem.point
     baseline_damping = point.baseline_damping_Ns_per_m
     bounds = point.box.bounds("c")
     ev = _Evaluator(problem)
     lo, hi = (math.log10(b) for b in bounds)
     grid = np.linspace(lo, hi, int(grid_points))
     points = [ev(x) for x in grid]
-    feasible = [i for i, p in enumerate(points) if p["feasible"]]
+    feasible = [i for i, p in enumerate(points) if p.feasible]
     candidates = [ev(math.log10(baseline_damping))]
     if feasible:
-        i = min(feasible, key=lambda k: points[k]["J"])
+        i = min(feasible, key=lambda k: points[k].J)
         candidates.append(points[i])
         left, right = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
         if right > left:
             def merit(x):
                 p = ev(x)
-                return p["J"] if p["feasible"] else p["J"] + 1e3 * (1.0 + p["violation"])
+                return p.J if p.feasible else p.J + 1e3 * (1.0 + p.violation)
 
             res = optimize.minimize_scalar(merit, bounds=(left, right), method="bounded",
                                            options={"xatol": 1e-12})
             candidates.append(ev(float(res.x)))
         for j in (i - 1, i + 1):
-            if 0 <= j < len(grid) and not points[j]["feasible"]:
+            if 0 <= j < len(grid) and not points[j].feasible:
                 candidates.append(ev(_boundary(ev, float(grid[i]), float(grid[j]))))
-    ok = [c for c in candidates if c["feasible"]]
-    best = min(ok, key=lambda c: c["J"]) if ok else min(candidates, key=lambda c: c["violation"])
-    base = {k: float(v) for k, v in problem.baseline().items()}
-    ratios = None if best["rms"] is None else {k: best["rms"][k] / base[k] for k in base}
-    return {
-        "damping_Ns_per_m": best["damping_Ns_per_m"],
-        "rms": best["rms"], "J": best["J"], "feasible": best["feasible"],
-        "ratios": ratios, "g": dict(zip(CONSTRAINTS, best["g"])), "baseline_rms": base,
-        "active": [k for k, v in zip(CONSTRAINTS, best["g"]) if abs(v) <= 1e-9],
-        "damping_ratio": best["damping_Ns_per_m"] / (2 * math.sqrt(vehicle.spring_N_per_m * vehicle.sprung_mass_kg)),
-        "n_evals": ev.n_evals,
-        "provenance": {"network": "Z0*", "speed_m_s": point.speed_m_s, "noise_intensity": point.noise_intensity,
-                       "baseline_damping_Ns_per_m": float(baseline_damping), "bounds_Ns_per_m": list(bounds),
-                       "operating_point": point.to_dict(),
-                       "grid_points": int(grid_points), "method": "log grid + bounded scalar + boundary bisection"},
-    }
+    ok = [c for c in candidates if c.feasible]
+    best = min(ok, key=lambda c: c.J) if ok else min(candidates, key=lambda c: c.violation)
+    return RetunedDamper(best, problem.baseline(), point, ev.n_evals, int(grid_points))
 
 
-__all__ = ["best_damper", "damper_point", "GRID_POINTS"]
+__all__ = ["DamperPoint", "RetunedDamper", "best_damper", "damper_point", "GRID_POINTS"]

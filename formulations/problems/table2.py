@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from formulations.errors import NotStable
-from formulations.h2.lyapunov import evaluate
+from formulations.h2.lyapunov import RMS, evaluate
 from formulations.model.netlist import Netlist
 from formulations.model.quartercar import OUTPUTS, QuarterCar
 from formulations.model.road import Road
@@ -66,7 +66,7 @@ class Table2:
     @property
     def upper_log10(self) -> np.ndarray:
         return np.array([math.log10(self.point.box.bounds(n)[1]) for n in self.names])
-    def baseline(self) -> dict:
+    def baseline(self) -> RMS:
         """RMS of the conventional suspension Z0 at this speed and noise intensity."""
         return _baseline(self.baseline_damping_Ns_per_m, self.road, self.vehicle)
 
@@ -74,17 +74,16 @@ class Table2:
         """Element values in SI from the log10 decision vector."""
         return {n: float(10.0 ** xi) for n, xi in zip(self.names, np.asarray(x, dtype=float))}
 
-    def rms(self, x) -> dict | None:
+    def rms(self, x) -> RMS | None:
         """RMS (BA, SWS, DTL) at x, or None where the loop is not stable."""
         try:
-            return evaluate(self.model, self.values(x), self.road, self.vehicle).as_dict()
+            return evaluate(self.model, self.values(x), self.road, self.vehicle)
         except NotStable:
             return None
 
-    def objective_and_constraints(self, rms: dict) -> tuple[float, np.ndarray]:
-        base = self.baseline()
-        ratios = {k: rms[k] / base[k] for k in OUTPUTS}
-        return ratios["DTL"], np.array([ratios[k] - 1.0 for k in CONSTRAINTS])
+    def objective_and_constraints(self, rms: RMS) -> tuple[float, np.ndarray]:
+        ratios = rms.ratios(self.baseline())
+        return ratios.DTL, np.array([ratios[k] - 1.0 for k in CONSTRAINTS])
 
     def casadi_nlp(self):
         """(x, J, g) as CasADi expressions in the log10 variables, for NLP solvers."""
@@ -120,8 +119,8 @@ def table2_problem(network: "str | Netlist | None", point: OperatingPoint | None
 _BASELINE_CACHE: dict = {}
 
 
-def _baseline(c: float, road: Road, vehicle: Vehicle) -> dict:
+def _baseline(c: float, road: Road, vehicle: Vehicle) -> RMS:
     key = (c, road, vehicle)
     if key not in _BASELINE_CACHE:
-        _BASELINE_CACHE[key] = evaluate(QuarterCar(None), {"c": c}, road, vehicle).as_dict()
+        _BASELINE_CACHE[key] = evaluate(QuarterCar(None), {"c": c}, road, vehicle)
     return _BASELINE_CACHE[key]

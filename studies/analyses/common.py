@@ -101,7 +101,7 @@ def _point_provenance(point: OperatingPoint) -> dict:
 
 def _rms(model, params, point: OperatingPoint) -> dict | None:
     try:
-        return {k: float(v) for k, v in evaluate(model, params, point.road, point.vehicle).as_dict().items()}
+        return {k: float(v) for k, v in evaluate(model, params, point.road, point.vehicle).to_dict().items()}
     except NotStable:
         return None
 
@@ -204,7 +204,7 @@ def build_models(labels, optimised: dict, point: OperatingPoint | None = None,
         if label == "Z0":
             models[label] = (QuarterCar(None), {"c": point.baseline_damping_Ns_per_m})
         elif label == "Z0*":
-            c = best_damper(point)["damping_Ns_per_m"] if z0_star_damping is None else z0_star_damping
+            c = best_damper(point).damping_Ns_per_m if z0_star_damping is None else z0_star_damping
             models[label] = (QuarterCar(None), {"c": float(c)})
         else:
             models[label] = (QuarterCar(resolve(label)), dict(optimised[label]))

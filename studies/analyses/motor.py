@@ -133,7 +133,7 @@ def motor_constant_study(networks=("Z1", "Z3", "Z7"), constants=None, out_dir="r
     constants = [float(k) for k in (constants if constants is not None else default_constants(n_constants,
                                                                                               point=point))]
     z_star = best_damper(point)
-    J_star = z_star["J"]
+    J_star = z_star.J
     c_max = point.box.capacitance_F[1]
     curves = {}
 
@@ -188,8 +188,8 @@ def motor_constant_study(networks=("Z1", "Z3", "Z7"), constants=None, out_dir="r
             for net, c in curves.items() for p in c.points]
     csv_path = _write_csv(out / "motor_constant.csv", flat)
     return jsonable({
-        "constants": constants, "z0_star": {"damping_Ns_per_m": z_star["damping_Ns_per_m"], "J": J_star,
-                                            "rms": z_star["rms"]},
+        "constants": constants, "z0_star": {"damping_Ns_per_m": z_star.damping_Ns_per_m, "J": J_star,
+                                            "rms": z_star.rms},
         "networks": {net: c.to_dict() for net, c in curves.items()},
         "wall_s": time.perf_counter() - t_start,
         "files": {"png": str(png), "csv": csv_path},

@@ -121,7 +121,7 @@ def speed_sweep(optimised: dict | None = None, speeds=PAPER_SPEEDS_M_S, out_dir=
         reference = {k: dict(v) for k, v in optimised.items()}
     networks = tuple(reference)
     z_star_ref = best_damper(ref_point)
-    c_star_ref = z_star_ref["damping_Ns_per_m"]
+    c_star_ref = z_star_ref.damping_Ns_per_m
     rows: list[SweepRow] = []
     for speed in _progress(speeds, progress, desc="speeds"):
         at = ref_point.replace(speed_m_s=speed)
@@ -131,7 +131,7 @@ def speed_sweep(optimised: dict | None = None, speeds=PAPER_SPEEDS_M_S, out_dir=
                          base, tuned_at_m_s=ref_speed))
         if reoptimise:
             z = best_damper(at)
-            rows.append(_row(speed, "Z0*", "reoptimised", {"c": z["damping_Ns_per_m"]}, z["rms"], base,
+            rows.append(_row(speed, "Z0*", "reoptimised", {"c": z.damping_Ns_per_m}, z.rms, base,
                              tuned_at_m_s=speed))
         for net in networks:
             rows.append(_row(speed, net, "fixed", reference[net], _rms(QuarterCar(resolve(net)), reference[net], at),

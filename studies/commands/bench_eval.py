@@ -170,7 +170,7 @@ def run(args) -> int:
         timed = _medians_us({**routes, **extra_routes}, points, args.repeat)
         median = {name: timed[name] for name in routes}
         extra = {name: timed[name] for name in extra_routes}
-        reference = np.array([numpy_path(p).as_dict()[k] for p in points for k in ("BA", "SWS", "DTL")])
+        reference = np.array([numpy_path(p).to_dict()[k] for p in points for k in ("BA", "SWS", "DTL")])
         others = {
             "casadi_value": np.concatenate([value(p).ravel().copy() for p in points]),
             "python_control": np.concatenate([python_control(p) for p in points]),

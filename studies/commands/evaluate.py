@@ -36,7 +36,7 @@ def run(args):
         model = QuarterCar(resolve(label))
         values = values_from(args, model.network)
     try:
-        rms = evaluate(model, values, point.road, point.vehicle).as_dict()
+        rms = evaluate(model, values, point.road, point.vehicle).to_dict()
         stable = True
     except NotStable:
         rms, stable = None, False
