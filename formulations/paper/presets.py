@@ -121,7 +121,7 @@ def canonical_text(names) -> str:
 
 @lru_cache(maxsize=None)
 def _raw_coefficients(text: str) -> tuple:
-    """(A..J) of the admittance in sympy's scaling; cached because derivation costs ~50 ms."""
+    """(A..J) of the admittance in sympy's scaling; cached: each is a sympy derivation."""
     num, den, s, symbols = Netlist.parse(text).symbolic_admittance()
     num, den = sp.Poly(num, s), sp.Poly(den, s)
     if max(num.degree(), den.degree()) > 4:
