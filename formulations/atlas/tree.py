@@ -7,7 +7,8 @@ or a named element such as ``"L2"``) -- or a :class:`Node`: ``op`` is ``"+"`` (s
 
 Canonical form: no series node has a series child and no parallel node a parallel child;
 the children of a series or parallel node are sorted by :func:`key` (a multiset: neither the
-order of parallel branches nor the order of series blocks changes any current or voltage);
+order of parallel branches nor the order of series blocks changes any element's current or
+voltage, although reordering series blocks does change the graph);
 a bridge is the image, under the bridge symmetries, whose standalone name sorts first.
 
 The order :func:`key` defines: fewer elements first; at equal size a leaf before a series

@@ -1,0 +1,137 @@
+"""How many networks there are, by generating functions (no structure is built).
+
+Monomials r^i l^j c^k count networks of i resistors, j inductors, k capacitors. A
+series-parallel network of two or more elements is series (a multiset of >= 2 blocks, each
+an element or a parallel network) or parallel (the dual); with S, P their generating
+functions and X = r + l + c,
+
+    S = MSET(X + P) - 1 - (X + P),    P = MSET(X + S) - 1 - (X + S),
+
+where MSET(f) = exp(sum_k f(x^k) / k) is the Euler transform. Irreducible networks (no two
+same-kind elements in one group) take each kind of single element at most once per group:
+S_irr = (1 + r)(1 + l)(1 + c) MSET(P_irr) - 1 - X - P_irr, and the dual. Bridges of five
+single elements are counted by Burnside's lemma over the four bridge symmetries, whose
+cycle index on the five positions is (x1^5 + 3 x1 x2^2) / 4.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+from math import factorial
+
+Poly = dict  # {(i, j, k): coefficient}
+
+
+def _mul(f: Poly, g: Poly, top: int) -> Poly:
+    out: Poly = {}
+    for a, x in f.items():
+        for b, y in g.items():
+            m = tuple(p + q for p, q in zip(a, b))
+            if sum(m) <= top:
+                out[m] = out.get(m, 0) + x * y
+    return out
+
+
+def _add(*fs: Poly) -> Poly:
+    out: Poly = {}
+    for f in fs:
+        for m, x in f.items():
+            out[m] = out.get(m, 0) + x
+    return {m: x for m, x in out.items() if x}
+
+
+def _scale(f: Poly, x) -> Poly:
+    return {m: x * y for m, y in f.items()}
+
+
+def _exp(g: Poly, top: int) -> Poly:
+    """exp(g) for g without constant term, truncated at total degree ``top``."""
+    out, term = {(0, 0, 0): Fraction(1)}, {(0, 0, 0): Fraction(1)}
+    for n in range(1, top + 1):
+        term = _scale(_mul(term, g, top), Fraction(1, n))
+        out = _add(out, term)
+    return out
+
+
+def _mset(f: Poly, top: int) -> Poly:
+    """Euler transform: generating function of the multisets of what ``f`` counts."""
+    g: Poly = {}
+    for k in range(1, top + 1):
+        g = _add(g, {tuple(k * p for p in m): Fraction(x, k) for m, x in f.items() if k * sum(m) <= top})
+    return _exp(g, top)
+
+
+ONE = {(0, 0, 0): 1}
+X = {(1, 0, 0): 1, (0, 1, 0): 1, (0, 0, 1): 1}
+
+
+def _fixed_point(step, top: int) -> tuple[Poly, Poly]:
+    s, p = {}, {}
+    for _ in range(top + 1):  # each round fixes one more degree
+        s, p = step(p), step(s)
+    return s, p
+
+
+def _integral(f: Poly) -> dict[tuple, int]:
+    out = {}
+    for m, x in f.items():
+        if Fraction(x).denominator != 1:
+            raise ArithmeticError(f"non-integral count {x} at {m}")
+        out[m] = int(x)
+    return out
+
+
+def series_parallel_counts(max_elements: int) -> dict[tuple[int, int, int], int]:
+    """Series-parallel networks by (n_R, n_L, n_C), up to ``max_elements`` elements.
+
+    Examples
+    --------
+    >>> series_parallel_counts(2)[(1, 1, 0)]   # R + L, R | L
+    2
+    """
+    def step(other):
+        block = _add(X, other)
+        return _add(_mset(block, max_elements), _scale(ONE, -1), _scale(block, -1))
+
+    s, p = _fixed_point(step, max_elements)
+    return _integral(_add(X, s, p))
+
+
+def irreducible_counts(max_elements: int) -> dict[tuple[int, int, int], int]:
+    """Irreducible series-parallel networks by (n_R, n_L, n_C), up to ``max_elements`` elements.
+
+    Examples
+    --------
+    >>> irreducible_counts(3)[(1, 2, 0)]   # L1 + (R | L2), L1 | (R + L2)
+    2
+    """
+    singles = _add(ONE, X, {(1, 1, 0): 1, (1, 0, 1): 1, (0, 1, 1): 1, (1, 1, 1): 1})  # (1+r)(1+l)(1+c)
+
+    def step(other):
+        groups = _mul(singles, _mset(other, max_elements), max_elements)
+        return _add(groups, _scale(ONE, -1), _scale(X, -1), _scale(other, -1))
+
+    s, p = _fixed_point(step, max_elements)
+    return _integral(_add(X, s, p))
+
+
+def _multinomial(counts) -> int:
+    out = factorial(sum(counts))
+    for c in counts:
+        out //= factorial(c)
+    return out
+
+
+def bridge_counts(counts: tuple[int, int, int]) -> int:
+    """Bridges with a single element on each of the five positions, by (n_R, n_L, n_C).
+
+    Examples
+    --------
+    >>> bridge_counts((1, 2, 2))
+    9
+    """
+    if sum(counts) != 5:
+        return 0
+    # x1 x2^2: the kind on the fixed position (c-d) is the one with an odd count
+    odd = [c for c in counts if c % 2]
+    cycles = _multinomial([c // 2 for c in counts]) if len(odd) == 1 else 0
+    return (_multinomial(counts) + 3 * cycles) // 4  # Burnside: an exact division
