@@ -124,8 +124,8 @@ def named(graph):
 _TOKEN = re.compile(r"bridge\(|[a-d]{2}=|[()+|,]|[RLC]\d*")
 
 
-def name_admittance(name, values, s):
-    """Y(s) of a canonical name read as a formula: + adds impedances, | adds admittances."""
+def parse_name(name):
+    """A name read as a formula: leaf names, or (op, [children]) with op "+", "|" or "bridge"."""
     tokens = _TOKEN.findall(name)
     assert "".join(tokens) == name.replace(" ", ""), name
     pos = 0
@@ -138,34 +138,80 @@ def name_admittance(name, values, s):
             pos += 1
             terms.append(term())
         assert len(ops) <= 1, name
-        if ops == {"+"}:
-            return 1 / sum(1 / y for y in terms)
-        return sum(terms)
+        return (ops.pop(), terms) if ops else terms[0]
 
     def term():
         nonlocal pos
         tok = tokens[pos]
         pos += 1
         if tok == "(":
-            y = expr()
+            t = expr()
             assert tokens[pos] == ")"
             pos += 1
-            return y
+            return t
         if tok == "bridge(":
-            arms = {}
+            arms = []
             for i, label in enumerate(("ac=", "ad=", "cb=", "db=", "cd=")):
                 assert tokens[pos] == label
                 pos += 1
-                arms[label[:2]] = expr()
+                arms.append(expr())
                 assert tokens[pos] == ("," if i < 4 else ")")
                 pos += 1
-            return bridge_admittance(**arms)
-        v = values[tok]
-        return {"R": 1 / v, "L": 1 / (s * v), "C": s * v}[tok[0]]
+            return ("bridge", arms)
+        return tok
 
-    y = expr()
+    tree = expr()
     assert pos == len(tokens)
-    return y
+    return tree
+
+
+def tree_admittance(tree, values, s):
+    """+ adds impedances, | adds admittances, a bridge solves its two node equations."""
+    if isinstance(tree, str):
+        v = values[tree]
+        return {"R": 1 / v, "L": 1 / (s * v), "C": s * v}[tree[0]]
+    op, children = tree
+    ys = [tree_admittance(c, values, s) for c in children]
+    if op == "+":
+        return 1 / sum(1 / y for y in ys)
+    return sum(ys) if op == "|" else bridge_admittance(*ys)
+
+
+def name_admittance(name, values, s):
+    return tree_admittance(parse_name(name), values, s)
+
+
+def random_netlist(tree, rng):
+    """A netlist of a parsed name with the blocks of every series connection and the branches of
+    every parallel one in random order, and every bridge in a random one of its four orientations."""
+    nodes, edges = itertools.count(), []
+
+    def emit(t, u, v):
+        if rng.random() < 0.5:
+            u, v = v, u
+        if isinstance(t, str):
+            edges.append(f"{u}-{v}:{t}")
+            return
+        op, children = t
+        if op == "bridge":
+            x, y = f"m{next(nodes)}", f"m{next(nodes)}"
+            if rng.random() < 0.5:
+                x, y = y, x
+            for c, (p, q) in zip(children, ((u, x), (u, y), (x, v), (y, v), (x, y))):
+                emit(c, p, q)
+            return
+        children = rng.sample(children, len(children))
+        if op == "|":
+            for c in children:
+                emit(c, u, v)
+            return
+        ends = [u, *(f"m{next(nodes)}" for _ in children[1:]), v]
+        for c, p, q in zip(children, ends, ends[1:]):
+            emit(c, p, q)
+
+    emit(tree, "a", "b")
+    rng.shuffle(edges)
+    return " ".join(edges)
 
 
 def bridge_admittance(ac, ad, cb, db, cd):
@@ -224,7 +270,7 @@ def test_max_reactive_prefixes(k):
     assert all(n.n_L + n.n_C <= k for n in nets)
 
 
-@pytest.mark.parametrize("bad", [-1, 5, 2.0, True, "3"])
+@pytest.mark.parametrize("bad", [-1, 5, 2.0, True, "3", [3]])
 def test_max_reactive_out_of_range(bad):
     with pytest.raises(InputError, match="max_reactive"):
         enumerate_networks(bad)
@@ -351,6 +397,15 @@ def test_canonical_name_is_invariant_under_relabelling():
         assert canonical_name(Netlist.parse(n.netlist)) == n.name
         for _ in range(3):
             assert canonical_name(_scrambled(n.netlist, rng)) == n.name
+
+
+def test_canonical_name_is_invariant_under_series_order_and_bridge_orientation():
+    rng = random.Random(13)
+    for n in NETWORKS:
+        tree = parse_name(n.name)
+        for _ in range(3):
+            text = random_netlist(tree, rng)
+            assert canonical_name(text) == n.name, text
 
 
 def test_canonical_name_of_reduced_and_nested_networks():

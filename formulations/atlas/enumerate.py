@@ -37,7 +37,9 @@ def _sub_counts(counts):
 
 @lru_cache(maxsize=None)
 def _rooted(counts: tuple, op: str) -> tuple:
-    """Canonical trees with kind counts ``counts`` (R, L, C) whose root is ``op`` (or a leaf)."""
+    """Canonical trees with kind counts ``counts`` (R, L, C) whose root is ``op`` (the leaf, for
+    a single element). Each multiset of children is built once: children are picked in
+    non-decreasing order of their index in ``items``."""
     if sum(counts) == 1:
         return (_KINDS[counts.index(1)],)
     other = "|" if op == "+" else "+"
@@ -84,7 +86,6 @@ def _network(tree: Tree, n_l: int, n_c: int, sp: bool) -> AtlasNetwork:
     return AtlasNetwork(text, netlist_text(tree), n_l, n_c, sp, irreducible(tree), _paper_names().get(text))
 
 
-@lru_cache(maxsize=None)
 def enumerate_networks(max_reactive: int = MAX_REACTIVE) -> tuple[AtlasNetwork, ...]:
     """Every network of exactly one resistor and 0..``max_reactive`` inductors and capacitors.
 
@@ -97,6 +98,11 @@ def enumerate_networks(max_reactive: int = MAX_REACTIVE) -> tuple[AtlasNetwork, 
     """
     if isinstance(max_reactive, bool) or not isinstance(max_reactive, int) or not 0 <= max_reactive <= MAX_REACTIVE:
         raise InputError(f"max_reactive must be an integer from 0 to {MAX_REACTIVE}, got {max_reactive!r}")
+    return _enumerate(max_reactive)
+
+
+@lru_cache(maxsize=None)
+def _enumerate(max_reactive: int) -> tuple[AtlasNetwork, ...]:
     out = []
     for k in range(max_reactive + 1):
         for n_l in range(k + 1):

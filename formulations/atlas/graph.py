@@ -1,13 +1,12 @@
-"""A netlist as a multigraph, and its series-parallel (or bridge) decomposition into a tree."""
+"""A netlist as a multigraph, and its series-parallel (or bridge) decomposition into a tree.
+
+An edge is ``(node, node, tree)``: the tree (at first an element name) of what sits on it.
+"""
 from __future__ import annotations
 
 from formulations.atlas.tree import Node, Tree, combine
 from formulations.errors import InputError
 from formulations.model.netlist import Netlist
-
-#: an edge: (node, node, tree of what sits on it)
-Edge = tuple
-
 
 def as_netlist(netlist) -> Netlist:
     """A :class:`Netlist` from a Netlist or netlist text."""
