@@ -1,12 +1,20 @@
-"""The solver benchmark on the Table 2 problem: runs, success rates, data and performance profiles."""
+"""The solver benchmark on the Table 2 problem: runs, success rates, data and performance profiles.
+
+The problems are the paper's nine networks by default, or a suite from the topology atlas
+(:data:`SUITES`): ``atlas3`` is every irreducible network of one resistor and at most three
+reactive elements (57 problems), with the best known J of each taken from an atlas run at
+the same operating point where one is given.
+"""
 from __future__ import annotations
 
+import json
 import statistics
 from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
+from formulations.atlas import AtlasNetwork, enumerate_networks
 from formulations.operating_point import OperatingPoint
 
 from .records import RunRecord, run_key
@@ -18,6 +26,32 @@ DEFAULT_SOLVERS = ("pattern", "ipopt", "multistart", "nomad", "pymoo-ps", "de")
 DEFAULT_BUDGETS = {"pattern": 3000, "ipopt": 3000, "multistart": 3000, "nomad": 600, "pymoo-ps": 3000, "de": 3000}
 #: a run succeeds if feasible and J <= best_J * (1 + SUCCESS_RTOL)
 SUCCESS_RTOL = 1e-4
+#: benchmark suites drawn from the atlas: name -> (max reactive elements, irreducible only)
+SUITES = {"atlas3": (3, True)}
+
+
+def suite(name: str) -> list[AtlasNetwork]:
+    """The networks of a benchmark suite, e.g. ``atlas3`` (57 problems).
+
+    Examples
+    --------
+    >>> len(suite("atlas3"))
+    57
+    """
+    max_reactive, irreducible_only = SUITES[name]
+    return [n for n in enumerate_networks(max_reactive) if n.irreducible or not irreducible_only]
+
+
+def atlas_reference(atlas_json, point: OperatingPoint) -> dict[str, float]:
+    """{netlist: J} of the feasible networks of an ``atlas.json`` computed at ``point``; {} if there
+    is no such file or it was computed at another operating point."""
+    path = Path(atlas_json)
+    if not path.is_file():
+        return {}
+    data = json.loads(path.read_text())
+    if data.get("operating_point") != json.loads(json.dumps(point.to_dict())):
+        return {}
+    return {n["netlist"]: n["J"] for n in data.get("networks", ()) if n.get("feasible") and n.get("J") is not None}
 
 
 def run_all(networks, solvers, seeds: int, out_dir, scheduler=None, budgets=None,
@@ -59,8 +93,9 @@ def _progress(total, enabled):
     return tqdm(total=total, disable=not enabled, desc="bench", unit="run", leave=False)
 
 
-def best_known(records) -> dict:
-    best = {}
+def best_known(records, reference: dict | None = None) -> dict:
+    """Best feasible J per network over the runs and, where given, a reference (e.g. the atlas)."""
+    best = dict(reference or {})
     for r in records:
         if r.feasible and r.J is not None:
             best[r.network] = min(best.get(r.network, np.inf), r.J)
@@ -77,10 +112,19 @@ def evals_to_target(rec, target) -> int | None:
     return int(rec.n_evals)
 
 
-def summary(records) -> dict:
-    """The ``hmdv bench --json`` summary."""
-    best = best_known(records)
-    networks = {n: {"best_J": best.get(n)} for n in sorted({r.network for r in records})}
+def summary(records, reference: dict | None = None, labels: dict | None = None) -> dict:
+    """The ``hmdv bench --json`` summary; ``labels`` names networks given as netlists."""
+    reference = {k: v for k, v in (reference or {}).items() if any(r.network == k for r in records)}
+    best = best_known(records, reference)
+    runs_best = best_known(records)
+    networks = {}
+    for n in sorted({r.network for r in records}):
+        networks[n] = {"best_J": best.get(n)}
+        if labels:
+            networks[n]["name"] = labels.get(n, n)
+        if reference:
+            networks[n]["best_J_from"] = ("atlas" if n in reference and reference[n] <= runs_best.get(n, np.inf)
+                                          else "runs")
     solvers = {}
     for s in sorted({r.solver for r in records}):
         # success is judged where some run found a feasible point; the other networks are
@@ -105,14 +149,14 @@ def summary(records) -> dict:
     return {"networks": networks, "solvers": solvers}
 
 
-def profiles(records, out_dir) -> dict:
+def profiles(records, out_dir, reference: dict | None = None) -> dict:
     """Moré-Wild data profiles and Dolan-Moré performance profiles (evaluations) as PNG files."""
     import matplotlib  # heavy: only the profiles need it
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    best = best_known(records)
+    best = best_known(records, reference)
     problems = sorted({(r.network, r.seed) for r in records})
     solvers = sorted({r.solver for r in records})
     dims = {r.network: len(r.values or {}) or 5 for r in records}
@@ -159,12 +203,16 @@ def profiles(records, out_dir) -> dict:
 
 def markdown(summ: dict, wall_total_s: float | None = None) -> str:
     lines = ["# Solver benchmark on the Table 2 problem", "",
-             f"Success: feasible and J within {SUCCESS_RTOL:g} (relative) of the best J any run found. "
+             f"Success: feasible and J within {SUCCESS_RTOL:g} (relative) of the best known J: the best any run "
+             "found, or the atlas's where marked (atlas). "
              "Networks where no run found a feasible point are listed as none feasible and left out of "
              "the rates.", "",
              "| network | best known J |", "|---|---|"]
     for n, v in summ["networks"].items():
-        lines.append(f"| {n} | {v['best_J']:.6f} |" if v["best_J"] is not None else f"| {n} | none feasible |")
+        label = v.get("name", n).replace("|", "\\|")  # a parallel bar would end the table cell
+        source = f" ({v['best_J_from']})" if "best_J_from" in v else ""
+        lines.append(f"| {label} | {v['best_J']:.6f}{source} |" if v["best_J"] is not None
+                     else f"| {label} | none feasible |")
     lines += ["", "| solver | runs | success rate | median evals to success | median wall s to success | "
               "median run wall s | networks within 0.1% |", "|---|---|---|---|---|---|---|"]
     fmt = lambda x, f: "-" if x is None else format(x, f)

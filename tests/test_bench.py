@@ -105,3 +105,35 @@ def test_run_store_key_is_the_operating_point_and_old_flat_records_load(tmp_path
     assert RunRecord.from_dict(flat).key() == a.key()
     extended = {**a.to_dict(), "starts": [1, 2]}                             # keys a caller added are kept
     assert RunRecord.from_dict(extended).to_dict()["starts"] == [1, 2]
+
+
+def test_atlas3_suite_is_the_57_irreducible_networks_of_at_most_three_reactive_elements():
+    members = bench.suite("atlas3")
+    assert len(members) == 57                                  # the count the issue states
+    assert all(m.irreducible and m.n_L + m.n_C <= 3 for m in members)
+    assert len({m.netlist for m in members}) == 57
+
+
+def test_suite_best_known_comes_from_an_atlas_at_the_same_operating_point(tmp_path):
+    point = OperatingPoint.at()
+
+    def rec(net, solver, J):
+        return RunRecord(network=net, netlist=net, solver=solver, seed=0, budget=None, point=point,
+                         values={"R": 1.0}, rms=None, baseline_rms={}, J=J, g=None, feasible=True,
+                         violation=None, n_evals=100, wall_s=1.0, history=((50, J),))
+
+    records = [rec("a-b:R", "s", 1.0), rec("a-b:R a-b:C1", "s", 0.9)]
+    atlas = {"operating_point": point.to_dict(),
+             "networks": [{"netlist": "a-b:R", "J": 0.5, "feasible": True},
+                          {"netlist": "a-b:R a-b:C1", "J": 0.95, "feasible": True},
+                          {"netlist": "a-b:L1", "J": 0.1, "feasible": True}]}
+    path = tmp_path / "atlas.json"
+    path.write_text(json.dumps(atlas))
+    reference = bench.atlas_reference(path, point)
+    s = bench.summary(records, reference, labels={"a-b:R": "R", "a-b:R a-b:C1": "R | C1"})
+    assert s["networks"]["a-b:R"] == {"best_J": 0.5, "name": "R", "best_J_from": "atlas"}
+    assert s["networks"]["a-b:R a-b:C1"] == {"best_J": 0.9, "name": "R | C1", "best_J_from": "runs"}
+    assert "a-b:L1" not in s["networks"]                       # the atlas's other networks are not problems here
+    assert s["solvers"]["s"]["success_rate"] == 0.5            # J = 1.0 is not within 1e-4 of the atlas's 0.5
+    assert bench.atlas_reference(path, point.replace(speed_m_s=10.0)) == {}
+    assert bench.atlas_reference(tmp_path / "missing.json", point) == {}

@@ -15,8 +15,15 @@ def register(sub):
                        description="Run every (network, solver, seed), checkpointing each finished run to "
                                    "OUT/runs.jsonl so an interrupted bench resumes; write a Markdown summary "
                                    "and data/performance profiles.")
-    p.add_argument("--networks", default=",".join(PRESETS), metavar="A,B",
-                   help="comma-separated preset networks (default all nine)")
+    which = p.add_mutually_exclusive_group()
+    which.add_argument("--networks", default=None, metavar="A,B",
+                       help="comma-separated preset networks (default all nine)")
+    which.add_argument("--suite", choices=sorted(bench.SUITES),
+                       help="a suite of atlas networks instead: atlas3 = the 57 irreducible networks of one "
+                            "resistor and at most three reactive elements")
+    p.add_argument("--atlas", default="results/atlas/atlas.json", metavar="FILE",
+                   help="with --suite: the atlas.json whose J per network is the best known (used when it "
+                        "was computed at the same operating point; default results/atlas/atlas.json)")
     p.add_argument("--solvers", default=",".join(bench.DEFAULT_SOLVERS), metavar="A,B",
                    help=f"comma-separated solvers (default {','.join(bench.DEFAULT_SOLVERS)})")
     p.add_argument("--seeds", type=int_at_least(1), default=2, metavar="N",
@@ -31,15 +38,23 @@ def register(sub):
 
 
 def run(args):
-    networks = parse_list(args.networks, known=list(PRESETS), what="network(s)")
+    point = operating_point_from(args)
+    labels, reference = None, None
+    if args.suite:
+        members = bench.suite(args.suite)
+        networks = [n.netlist for n in members]
+        labels = {n.netlist: n.name for n in members}
+        reference = bench.atlas_reference(args.atlas, point)
+    else:
+        networks = parse_list(args.networks or ",".join(PRESETS), known=list(PRESETS), what="network(s)")
     solvers = parse_list(args.solvers, known=list(SOLVERS), what="solver(s)")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    records = bench.run_all(networks, solvers, args.seeds, out, args.scheduler, point=operating_point_from(args),
+    records = bench.run_all(networks, solvers, args.seeds, out, args.scheduler, point=point,
                             progress=not args.no_progress)
-    summ = bench.summary(records)
-    figs = bench.profiles(records, out)
+    summ = bench.summary(records, reference, labels)
+    figs = bench.profiles(records, out, reference)
     write_json(out / "summary.json", {**summ, "figures": figs})
     text = bench.markdown(summ, time.perf_counter() - t0)
     (out / "summary.md").write_text(text)
