@@ -1,7 +1,6 @@
 """RMS responses as H2 norms: one Lyapunov equation per evaluation (numpy/scipy path)."""
 from __future__ import annotations
 
-import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -77,26 +76,96 @@ def in_trusted_band(A: np.ndarray) -> bool:
     return bool(np.all(np.isfinite(A)) and spectral_abscissa(A) < -TRUSTED_EPS * np.linalg.norm(A, 1))
 
 
-def _lyap(A, Q):
-    with warnings.catch_warnings():
-        # scipy warns and perturbs when lambda_i + lambda_j ~ 0; the settling test below judges that
-        warnings.simplefilter("ignore", RuntimeWarning)
-        return linalg.solve_continuous_lyapunov(A, -Q)
+class LyapunovSolver:
+    """Bartels-Stewart solves with one matrix ``A``: its real Schur form is computed once.
+
+    The arithmetic is that of ``scipy.linalg.solve_continuous_lyapunov`` (real Schur form,
+    LAPACK ``?TRSYL``), which recomputes the Schur form on every call; refinement steps and
+    the adjoint equations of :mod:`formulations.h2.accurate` reuse it instead.
+
+    Examples
+    --------
+    >>> A = np.array([[-1.0, 2.0], [0.0, -3.0]])
+    >>> s = LyapunovSolver(A)
+    >>> X, Y = s.solve(np.eye(2)), s.solve_adjoint(np.eye(2))
+    >>> bool(np.allclose(A @ X + X @ A.T, -np.eye(2)) and np.allclose(A.T @ Y + Y @ A, -np.eye(2)))
+    True
+    """
+
+    def __init__(self, A: np.ndarray):
+        self.T, self.U = linalg.schur(A, output="real")
+        self._trsyl = linalg.get_lapack_funcs("trsyl", (self.T,))
+
+    def _solve(self, Q, trana, tranb):
+        F = self.U.T.dot((-Q).dot(self.U))
+        # ?TRSYL perturbs when lambda_i + lambda_j ~ 0 (info 1); the settling test of the callers judges that
+        y, scale, info = self._trsyl(self.T, self.T, F, trana=trana, tranb=tranb)
+        if info < 0:
+            raise ValueError(f"?TRSYL: illegal value in argument {-info}")
+        y *= scale
+        return self.U.dot(y).dot(self.U.T)
+
+    def solve(self, Q: np.ndarray) -> np.ndarray:
+        """X with A X + X A^T + Q = 0."""
+        return self._solve(Q, "N", "T")
+
+    def solve_adjoint(self, W: np.ndarray) -> np.ndarray:
+        """X with A^T X + X A + W = 0."""
+        return self._solve(W, "T", "N")
 
 
 def gramian(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     """Controllability Gramian P of A P + P A^T + B B^T = 0 (Bartels-Stewart, one solve)."""
-    P = _lyap(A, B @ B.T)
+    P = LyapunovSolver(A).solve(B @ B.T)
     return 0.5 * (P + P.T)
 
 
-def output_variances(A, B, C) -> np.ndarray:
-    """Unit-intensity output variances diag(C P C^T); raises :class:`NotStable` where there are none.
+@dataclass(frozen=True, eq=False)
+class Solution:
+    """The refined Gramian of one stable loop and what produced it (see :func:`solve_h2`).
 
-    The Gramian is refined with residuals in extended precision: once where every eigenvalue
-    lies well inside the left half-plane for the matrix scale, up to REFINE_STEPS times
-    otherwise, and then the variances must settle (relative change <= SETTLE_RTOL); an
-    undamped or numerically undamped loop does not settle.
+    ``solver`` holds the Schur form of ``A`` for further solves with the same matrix
+    (the adjoint equations of the derivatives); ``trusted`` tells whether ``A`` lies in the
+    trusted band (:func:`in_trusted_band`).
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    P: np.ndarray
+    variances: np.ndarray
+    solver: LyapunovSolver
+    trusted: bool
+
+
+def refine(solve, residual, measure, trusted: bool, X: np.ndarray):
+    """Iterative refinement of ``X`` with residuals in extended precision.
+
+    ``residual(X)`` is evaluated in ``np.longdouble`` and rounded; ``solve`` maps it to the
+    correction; ``measure(X)`` is the vector whose relative change decides when to stop.
+    Returns (X, measure(X), last relative change): one step where ``trusted``, else up to
+    :data:`REFINE_STEPS`, stopping once the change is below 1e-3 :data:`SETTLE_RTOL`.
+    """
+    value = measure(X)
+    change = np.inf
+    # one refinement step even in the trusted band: a single solve can be 1e-6 off there
+    for _ in range(1 if trusted else REFINE_STEPS):
+        X = X + solve(residual(X).astype(float))
+        new = measure(X)
+        change = np.max(np.abs(new - value) / np.abs(new))
+        value = new
+        if change <= 1e-3 * SETTLE_RTOL:
+            break
+    return X, value, change
+
+
+def solve_h2(A, B, C) -> Solution:
+    """The refined Gramian and the unit-intensity output variances diag(C P C^T) of a stable loop.
+
+    Raises :class:`NotStable` where there are none. The Gramian is refined with residuals in
+    extended precision: once where every eigenvalue lies well inside the left half-plane for
+    the matrix scale, up to REFINE_STEPS times otherwise, and then the variances must settle
+    (relative change <= SETTLE_RTOL); an undamped or numerically undamped loop does not settle.
     """
     if not np.all(np.isfinite(A)):
         raise NotStable("the state matrix is not finite")
@@ -105,26 +174,27 @@ def output_variances(A, B, C) -> np.ndarray:
     if abscissa > TRUSTED_EPS * scale:
         raise NotStable("the closed loop is unstable")
     Q = B @ B.T
-    P = _lyap(A, Q)
-    var = np.einsum("ij,jk,ik->i", C, P, C)
-    trusted = abscissa < -TRUSTED_EPS * scale
+    solver = LyapunovSolver(A)
+    trusted = bool(abscissa < -TRUSTED_EPS * scale)
     Al, Ql = A.astype(np.longdouble), Q.astype(np.longdouble)
-    change = np.inf
-    # one refinement step even in the trusted band: a single solve can be 1e-6 off there
-    for _ in range(1 if trusted else REFINE_STEPS):
+
+    def residual(P):
         Pl = P.astype(np.longdouble)
-        P = P + _lyap(A, (Al @ Pl + Pl @ Al.T + Ql).astype(float))
-        new = np.einsum("ij,jk,ik->i", C, P, C)
-        change = np.max(np.abs(new - var) / np.abs(new))
-        var = new
-        if change <= 1e-3 * SETTLE_RTOL:
-            break
+        return Al @ Pl + Pl @ Al.T + Ql
+
+    P, var, change = refine(solver.solve, residual, lambda P: np.einsum("ij,jk,ik->i", C, P, C),
+                            trusted, solver.solve(Q))
     if not trusted and not change <= SETTLE_RTOL:
         raise NotStable("the loop is undamped or so lightly damped that its RMS cannot be "
                         "resolved in double precision: treated as not stable")
     if np.any(~np.isfinite(var)) or np.any(var <= 0):
         raise NotStable("the Lyapunov solution is not positive: the loop is not stable")
-    return var
+    return Solution(A, B, C, P, var, solver, trusted)
+
+
+def output_variances(A, B, C) -> np.ndarray:
+    """Unit-intensity output variances diag(C P C^T) (:func:`solve_h2`); raises :class:`NotStable`."""
+    return solve_h2(A, B, C).variances
 
 
 def rms_from_state_space(A, B, C, noise_intensity: float) -> RMS:
@@ -155,4 +225,5 @@ def evaluate(model: QuarterCar, params: dict, road: Road = Road(), vehicle: Vehi
     return rms_from_state_space(A, B, C, road.noise_intensity)
 
 
-__all__ = ["RMS", "NotStable", "evaluate", "gramian", "is_stable", "output_variances", "in_trusted_band"]
+__all__ = ["RMS", "NotStable", "LyapunovSolver", "Solution", "evaluate", "gramian", "in_trusted_band", "is_stable",
+           "output_variances", "refine", "solve_h2"]

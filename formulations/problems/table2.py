@@ -42,6 +42,10 @@ class Table2:
 
     model: QuarterCar
     point: OperatingPoint = field(default_factory=OperatingPoint)
+    #: how :meth:`casadi_nlp` computes the RMS values and derivatives (one of
+    #: :data:`formulations.h2.accurate.ROUTES`); ``dataclasses.replace(p, route="fast")`` selects
+    #: the fast CasADi graph alone, e.g. for benchmarking
+    route: str = "hybrid"
 
     @property
     def road(self) -> Road:
@@ -86,15 +90,22 @@ class Table2:
         return ratios.DTL, np.array([ratios[k] - 1.0 for k in CONSTRAINTS])
 
     def casadi_nlp(self):
-        """(x, J, g) as CasADi expressions in the log10 variables, for NLP solvers."""
+        """(x, J, g) as CasADi expressions in the log10 variables, for NLP solvers.
+
+        :attr:`route` chooses how the RMS values and their derivatives are computed (see
+        :mod:`formulations.h2.accurate`): ``"hybrid"`` (default) is accurate over the whole box
+        (the fast CasADi graph inside its trusted band, the refined numpy path with adjoint
+        derivatives outside it), ``"accurate"`` the latter everywhere, ``"fast"`` the CasADi graph
+        alone (accurate only in its trusted band). Where the loop is not stable the hybrid and
+        accurate expressions are NaN (a failed evaluation for IPOPT).
+        """
         import casadi as cs
 
         # CasADi loads on first use: numpy-only users of Table2 do not pay its import
-        from formulations.h2.graph import rms_expression
+        from formulations.h2.accurate import log_rms_expression
 
         x = cs.MX.sym("x", len(self.names))
-        p = cs.exp(math.log(10.0) * x)
-        r = rms_expression(self.model, p, self.vehicle, self.road)
+        r = log_rms_expression(self.model, math.log(10.0) * x, self.vehicle, self.road, self.route)
         base = self.baseline()
         ratios = [r[i] / base[k] for i, k in enumerate(OUTPUTS)]
         g = cs.vertcat(*[ratios[OUTPUTS.index(k)] - 1.0 for k in CONSTRAINTS])
