@@ -295,18 +295,19 @@ class Evaluator:
         return out
 
     def _compute(self, pt: _Point, order: int) -> np.ndarray:
-        if self.route == "hybrid" and pt.in_band:
+        hybrid = self.route == "hybrid"
+        if hybrid and order > 0 and pt.in_band:
             self.counts["fast"] += 1
             return self.net.fast(pt.u, order)
         try:
-            out = pt.accurate(min(order, 1) if self.route == "hybrid" else order)
+            out = pt.accurate(min(order, 1) if hybrid else order)
         except NotStable:
             self.counts["not_stable"] += 1
             return np.full(self.shape(order), np.nan)
-        if self.route == "hybrid" and order == 2:
+        if hybrid and order == 2:
             self.counts["fast_hessian"] += 1
             return self.net.fast(pt.u, 2)
-        if self.route == "hybrid" and order == 1 and not pt.settled():
+        if hybrid and order == 1 and not pt.settled():
             self.counts["fast_gradient"] += 1
             return self.net.fast(pt.u, 1)
         self.counts["accurate"] += 1
