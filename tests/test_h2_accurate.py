@@ -18,6 +18,7 @@ import sympy as sp
 from exact_reference import exact_rms
 from formulations.errors import InputError
 from formulations.h2 import accurate as acc
+from formulations.h2 import graph
 from formulations.model.quartercar import make_quarter_car
 from formulations.model.road import Road
 from formulations.model.vehicle import Vehicle
@@ -172,3 +173,18 @@ def test_optima_do_not_move_with_the_accurate_route(network):
     # both re-evaluated by the numpy path (Result.f comes from problem.evaluate)
     assert hybrid.f == pytest.approx(fast.f, rel=1e-6)
     assert all(problem.table2.rms(r.x) is not None for r in (fast, hybrid))
+
+
+@pytest.mark.parametrize("x", [[-9.0, 2.7, -9.0, np.log10(0.8), -9.0], [-9.0, 1.0, -9.0, -7.0, np.log10(0.8)]])
+def test_fast_graph_goes_wrong_where_the_default_route_is_right(x):
+    # stable points of the Z7 box outside the trusted band where one vech solve is 1e-2 .. 1
+    # off (the BA variance): what IPOPT would see through the fast graph alone
+    model = make_quarter_car(Z7)
+    values = _rational({n: 10.0 ** xi for n, xi in zip(model.parameter_names, x)})
+    exact = _exact_variances(model, values)
+    u = _u(model, values)
+    fast = np.array(graph.rms_function(model, VEHICLE, ROAD)(np.exp(u))).ravel() ** 2
+    ours = acc.evaluator(model, VEHICLE, ROAD, "hybrid")(u, 0).ravel()
+    assert not acc.evaluator(model, VEHICLE, ROAD, "hybrid").point(u).in_band
+    assert np.max(np.abs(fast / exact - 1)) > 1e-2
+    assert np.max(np.abs(ours / exact - 1)) <= RTOL
