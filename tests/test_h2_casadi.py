@@ -198,8 +198,15 @@ def test_bench_eval_json(capsys):
 
     assert main(["bench-eval", "--repeat", "3", "--json"]) == 0
     payload = json.loads(capsys.readouterr().out)
-    assert set(payload) == {"median_us", "ratio_python_control_over_casadi_value"}
-    assert set(payload["median_us"]) == {"numpy", "casadi_value", "casadi_value_grad", "python_control",
-                                         "scipy_lyapunov"}
-    assert all(v > 0 for v in payload["median_us"].values())
+    assert set(payload) == {"median_us", "ratio_python_control_over_casadi_value", "median_us_outside_band",
+                            "trusted_band"}
+    routes = {"casadi_value", "casadi_value_grad", "accurate_value", "accurate_value_grad", "hybrid_value",
+              "hybrid_value_grad"}
+    assert set(payload["median_us"]) == {"numpy", "python_control", "scipy_lyapunov"} | routes
+    assert set(payload["median_us_outside_band"]) == routes
+    assert all(v > 0 for v in [*payload["median_us"].values(), *payload["median_us_outside_band"].values()])
     assert payload["ratio_python_control_over_casadi_value"] > 0
+    band = payload["trusted_band"]
+    assert band["n_points"] == 512 and 0 < band["n_stable"] <= 512
+    # the Z7 box: about half of its stable points lie outside the band (module notes of graph.py)
+    assert 0.2 < band["share_of_stable_outside"] < 0.8 and 0 < band["share_outside"] < 1

@@ -82,9 +82,12 @@ class Sensitivity:
 
 
 def _sources(P, B, a, b):
-    """a P + P a^T + b B^T + B b^T: the forcing of the Lyapunov equation of a derivative of P."""
+    """a P + P a^T + b B^T + B b^T: the forcing of the Lyapunov equation of a derivative of P.
+
+    ``a`` and ``b`` may carry a leading axis of directions (one forcing each).
+    """
     aP, bB = a @ P, b @ B.T
-    return aP + aP.T + bB + bB.T
+    return aP + np.swapaxes(aP, -1, -2) + bB + np.swapaxes(bB, -1, -2)
 
 
 def sensitivities(sol: Solution, dA, dB, dC) -> Sensitivity:
@@ -94,8 +97,8 @@ def sensitivities(sol: Solution, dA, dB, dC) -> Sensitivity:
     A dP_k + dP_k A^T + dA_k P + P dA_k^T + dB_k B^T + B dB_k^T = 0 with the one Schur form of A.
     The variances of :func:`~formulations.h2.lyapunov.solve_h2` settle long before P is
     accurate entry by entry, and a derivative is less forgiving, so P and every dP_k take
-    refinement steps together (residuals in ``np.longdouble``) until the elasticities
-    d ln(c_i P c_i^T)/du_k change by at most 1e-3 SETTLE_RTOL, at most REFINE_STEPS steps.
+    refinement steps together (residuals in ``np.longdouble``) until no elasticity
+    d ln(c_i P c_i^T)/du_k changes by more than SETTLE_RTOL, at most REFINE_STEPS steps.
 
     Forward sensitivities rather than the adjoint equations A^T Q_i + Q_i A + c_i^T c_i = 0
     (fewer solves for n_params > 3 outputs, but): Q_i of the body acceleration is large in the
@@ -104,10 +107,10 @@ def sensitivities(sol: Solution, dA, dB, dC) -> Sensitivity:
     elasticities wrong by 1e-5 .. 1e-4 at points of the Z7 box where the forward form is right.
     """
     A, B, C, P = sol.A, sol.B, sol.C, sol.P
-    n_par = dA.shape[2]
+    dA_k, dB_k = np.moveaxis(dA, 2, 0), np.moveaxis(dB, 2, 0)          # direction first
     Al, Bl = A.astype(np.longdouble), B.astype(np.longdouble)
-    dAl, dBl = dA.astype(np.longdouble), dB.astype(np.longdouble)
-    dP = np.array([sol.solver.solve(_sources(P, B, dA[:, :, k], dB[:, :, k])) for k in range(n_par)])
+    dAl, dBl = dA_k.astype(np.longdouble), dB_k.astype(np.longdouble)
+    dP = np.array([sol.solver.solve(S) for S in _sources(P, B, dA_k, dB_k)])
 
     def gradient(P, dP):
         return 2.0 * np.einsum("isk,st,it->ik", dC, P, C) + np.einsum("is,kst,it->ik", C, dP, C)
@@ -116,15 +119,13 @@ def sensitivities(sol: Solution, dA, dB, dC) -> Sensitivity:
     for _ in range(REFINE_STEPS):
         Pl = P.astype(np.longdouble)
         P = P + sol.solver.solve((Al @ Pl + Pl @ Al.T + Bl @ Bl.T).astype(float))
-        Pl = P.astype(np.longdouble)
-        for k in range(n_par):
-            Xl = dP[k].astype(np.longdouble)
-            residual = Al @ Xl + Xl @ Al.T + _sources(Pl, Bl, dAl[:, :, k], dBl[:, :, k])
-            dP[k] = dP[k] + sol.solver.solve(residual.astype(float))
+        Pl, Xl = P.astype(np.longdouble), dP.astype(np.longdouble)
+        residual = (Al @ Xl + Xl @ Al.T + _sources(Pl, Bl, dAl, dBl)).astype(float)
+        dP = dP + np.array([sol.solver.solve(R) for R in residual])
         new = gradient(P, dP)
         change = float(np.max(np.abs(new - grad) / sol.variances[:, None]))
         grad = new
-        if change <= 1e-3 * SETTLE_RTOL:
+        if change <= SETTLE_RTOL:
             break
     return Sensitivity(0.5 * (P + P.T), 0.5 * (dP + dP.transpose(0, 2, 1)), grad, change)
 

@@ -16,7 +16,18 @@ Every route starts from the parameter values and ends with the three RMS values
   (each call computes the poles, a Lyapunov solve and eig(P); without slycot python-control
   uses scipy). Its MIMO time is shown in the text output for reference;
 * ``scipy_lyapunov``: ``scipy.linalg.solve_continuous_lyapunov`` once, no stability
-  test, no refinement.
+  test, no refinement;
+* ``accurate_value`` / ``accurate_value_grad``: the accurate route of
+  :mod:`formulations.h2.accurate` (refined numpy value; value and the gradient of ``f`` from
+  refined forward sensitivities), as its CasADi callback computes them, at new points;
+* ``hybrid_value`` / ``hybrid_value_grad``: the default route that IPOPT sees through
+  ``Table2.casadi_nlp()`` (the accurate value; the graph's gradient inside the trusted band).
+
+The same four routes and the fast graph are also timed at stable points of a random sample of
+the element box that lie outside the trusted band (``median_us_outside_band``, where the
+refinement takes more steps), and ``trusted_band`` reports the share of the sample (log-uniform
+in the operating point's ``--box``) that falls outside the band: of all points, and of the
+stable ones.
 
 The evaluations cycle through a fixed set of 16 distinct nearby points (the factorization
 cache of the CasADi linear solver would otherwise make repeated identical calls nearly
@@ -32,8 +43,9 @@ import warnings
 import numpy as np
 from scipy import linalg
 
+from formulations.h2 import accurate as h2_accurate
 from formulations.h2 import graph as h2_casadi
-from formulations.h2.lyapunov import NotStable, evaluate
+from formulations.h2.lyapunov import NotStable, evaluate, in_trusted_band
 from formulations.model.netlist import Netlist
 from formulations.model.quartercar import QuarterCar
 from formulations.paper.data import TABLE2_SI
@@ -45,7 +57,10 @@ DEFAULT_NETLIST = PRESETS["Z7"]
 #: an interior point for netlists without preset values, by element kind (SI)
 GENERIC_VALUES = {"R": 700.0, "L": 1e-3, "C": 0.3}
 METHODS = ("numpy", "casadi_value", "casadi_value_grad", "python_control", "scipy_lyapunov")
+ACCURATE_METHODS = ("accurate_value", "accurate_value_grad", "hybrid_value", "hybrid_value_grad")
 POINTS = 16
+#: size of the random sample of the element box for the trusted-band share
+BOX_SAMPLE = 512
 
 
 def register(sub):
@@ -57,7 +72,7 @@ def register(sub):
     add_network_args(p, passive=False, required=False, values=True)
     p.add_argument("--repeat", type=int_at_least(1), default=200, metavar="N",
                    help="timed evaluations per route (default 200)")
-    add_operating_point_args(p)
+    add_operating_point_args(p, box=True)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -94,6 +109,33 @@ def _points(model, center, vehicle, road):
     if not out:
         raise UsageError("the loop is not stable at (or near) these element values")
     return out
+
+
+def _box_sample(model, point, vehicle, road):
+    """(share of the sample outside the trusted band, of its stable points, the stable outside points).
+
+    :data:`BOX_SAMPLE` points log-uniform in the element box (seeded).
+    """
+    rng = np.random.default_rng(7)
+    names = model.parameter_names
+    lo, hi = (np.log([point.box.bounds(n)[i] for n in names]) for i in (0, 1))
+    n_outside = n_stable = 0
+    outside_stable = []
+    for _ in range(BOX_SAMPLE):
+        p = np.exp(rng.uniform(lo, hi))
+        A, B, C = model.state_space(vehicle, dict(zip(names, p)), road.decay_per_s, road.gain)
+        outside = not in_trusted_band(A)
+        n_outside += outside
+        try:
+            evaluate(model, dict(zip(names, p)), road, vehicle)
+        except NotStable:
+            continue
+        n_stable += 1
+        if outside:
+            outside_stable.append(p)
+    band = {"n_points": BOX_SAMPLE, "n_stable": n_stable, "share_outside": n_outside / BOX_SAMPLE,
+            "share_of_stable_outside": len(outside_stable) / n_stable if n_stable else None}
+    return band, outside_stable
 
 
 def _medians_us(routes: dict, points, repeat: int) -> dict:
@@ -152,6 +194,22 @@ def run(args) -> int:
     value_jac = h2_casadi.BufferedFunction(h2_casadi.rms_jacobian_function(model, vehicle, road))
     build_s = time.perf_counter() - t0
     plain_call = h2_casadi.rms_function(model, vehicle, road)
+    band, outside_points = _box_sample(model, point, vehicle, road)
+
+    def callback_route(route, grad):
+        ev = h2_accurate.evaluator(model, vehicle, road, route)
+
+        def value(p):
+            return np.sqrt(ev(np.log(p), 0).ravel())
+
+        def value_grad(p):
+            # what IPOPT asks of the callback at a new point: variances and their Jacobian in
+            # ln p; then f = sum_i log10 rms_i and its gradient, as casadi_value_grad returns them
+            u = np.log(p)
+            v, J = ev(u, 0).ravel(), ev(u, 1)
+            return np.sqrt(v), np.sum(np.log10(v)) / 2, (J / v[:, None]).sum(axis=0) / (2 * np.log(10) * p)
+
+        return value_grad if grad else value
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -162,6 +220,9 @@ def run(args) -> int:
             "python_control": python_control,
             "scipy_lyapunov": scipy_lyapunov,
         }
+        accurate_routes = {f"{r}_value{'_grad' if g else ''}": callback_route(r, g)
+                           for r in ("accurate", "hybrid") for g in (False, True)}
+        routes.update(accurate_routes)
         extra_routes = {
             "casadi value+jacobian (3 x n)": value_jac,
             "casadi value, plain Function call": lambda p: plain_call(p),
@@ -170,19 +231,24 @@ def run(args) -> int:
         timed = _medians_us({**routes, **extra_routes}, points, args.repeat)
         median = {name: timed[name] for name in routes}
         extra = {name: timed[name] for name in extra_routes}
+        outside_routes = {"casadi_value": value, "casadi_value_grad": value_grad, **accurate_routes}
+        # points far apart: the callbacks' memo of recent points holds none of them
+        outside = _medians_us(outside_routes, outside_points[:POINTS], args.repeat) if outside_points else {}
         reference = np.array([numpy_path(p).to_dict()[k] for p in points for k in ("BA", "SWS", "DTL")])
         others = {
             "casadi_value": np.concatenate([value(p).ravel().copy() for p in points]),
             "python_control": np.concatenate([python_control(p) for p in points]),
             "scipy_lyapunov": np.concatenate([scipy_lyapunov(p) for p in points]),
+            "hybrid_value": np.concatenate([accurate_routes["hybrid_value"](p) for p in points]),
         }
     ratio = median["python_control"] / median["casadi_value"]
-    payload = {"median_us": median, "ratio_python_control_over_casadi_value": ratio}
+    payload = {"median_us": median, "ratio_python_control_over_casadi_value": ratio,
+               "median_us_outside_band": outside, "trusted_band": band}
 
     lines = [f"netlist {net.text()}  ({len(points)} points near {', '.join(f'{n}={center[n]:g}' for n in names)};"
              f" {args.repeat} timed calls per route; CasADi graphs built in {build_s:.2f} s)",
              f"{'route':<36} {'median us':>10} {'x casadi_value':>15}"]
-    for name in METHODS:
+    for name in (*METHODS, *ACCURATE_METHODS):
         lines.append(f"{name:<36} {median[name]:>10.1f} {median[name] / median['casadi_value']:>15.2f}")
     for name, us in extra.items():
         lines.append(f"{'  ' + name:<36} {us:>10.1f} {us / median['casadi_value']:>15.2f}")
@@ -194,5 +260,12 @@ def run(args) -> int:
     if infinite:
         lines.append(f"  python-control returned inf for {infinite} of {reference.size} values: it calls every "
                      "pole with |Re| <= 1e-8 (np.isclose) marginally stable")
+    lines.append(f"random box sample ({band['n_points']} points, {band['n_stable']} stable): "
+                 f"{100 * band['share_outside']:.0f} % outside the trusted band"
+                 + ("" if band["share_of_stable_outside"] is None else
+                    f", {100 * band['share_of_stable_outside']:.0f} % of the stable ones"))
+    if outside:
+        lines.append(f"at {min(POINTS, len(outside_points))} stable points outside the band: " + ", ".join(
+            f"{name} {us:.0f} us" for name, us in outside.items()))
     emit(args, payload, "\n".join(lines))
     return 0
