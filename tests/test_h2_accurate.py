@@ -59,15 +59,18 @@ def _points(names, n_random, seed):
 def test_values_match_exact_reference_at_corners_and_random_points(route):
     model = make_quarter_car(Z7)
     ev = acc.evaluator(model, VEHICLE, ROAD, route)
+    # where the numpy path has no RMS the hybrid route hands IPOPT the graph's guide (module notes)
+    accurate = acc.evaluator(model, VEHICLE, ROAD, "accurate")
     n_out = n_in = 0
     for values in _points(model.parameter_names, 12, 7):
         values = _rational(values)
         exact = _exact_variances(model, values)
         ours = ev(_u(model, values), 0).ravel()
+        no_rms = np.all(np.isnan(accurate(_u(model, values), 0)))
         if exact is None:
-            assert np.all(np.isnan(ours)), f"exact: not stable; ours {ours} at {values}"
+            assert no_rms, f"exact: not stable; ours {ours} at {values}"
             continue
-        if np.all(np.isnan(ours)):
+        if no_rms:
             # the numpy path's documented exception: an all-but-undamped loop (tests/test_accuracy.py)
             ex = exact_rms(model.network, values, q=sp.Rational(repr(ROAD.noise_intensity)), with_damping=True)
             assert ex["min_damping_ratio"] < 1e-5 or ex["BA"] > 1e4, f"ours: not stable at {values}"
@@ -143,13 +146,19 @@ def test_callback_in_a_casadi_graph_and_its_derivatives():
         acc.log_rms_expression(model, u, VEHICLE, ROAD, "exact")
 
 
-def test_not_stable_is_nan_for_value_and_derivatives():
+def test_no_rms_is_nan_on_the_accurate_route_and_the_graph_s_guide_on_the_hybrid_one():
     lossless = make_quarter_car("a-c:L1 c-b:C1")
-    for route in ("accurate", "hybrid"):
-        ev = acc.evaluator(lossless, VEHICLE, ROAD, route)
-        u = np.log([1e-3, 0.1])
-        assert all(np.all(np.isnan(ev(u, order))) for order in range(3))
-    assert acc.evaluator(lossless, VEHICLE, ROAD, "hybrid").counts["not_stable"] >= 3
+    u = np.log([1e-3, 0.1])
+    ev = acc.evaluator(lossless, VEHICLE, ROAD, "accurate")
+    assert all(np.all(np.isnan(ev(u, order))) for order in range(3))
+    # Z7 at a Sobol start whose loop is too lightly damped to resolve (damping ratio ~1e-10)
+    model = make_quarter_car(Z7)
+    u = np.log(10.0) * np.array([-4.4303, -4.9069, -5.3128, -3.9311, -1.0002])
+    assert np.all(np.isnan(acc.evaluator(model, VEHICLE, ROAD, "accurate")(u, 0)))
+    hybrid = acc.evaluator(model, VEHICLE, ROAD, "hybrid")
+    fast = np.array(graph.rms_function(model, VEHICLE, ROAD)(np.exp(u))).ravel() ** 2
+    np.testing.assert_allclose(hybrid(u, 0).ravel(), fast, rtol=1e-12)
+    assert hybrid.counts["not_stable"] >= 1
 
 
 def _solve(problem, route, starts):

@@ -27,13 +27,16 @@ three routes (:data:`ROUTES`):
 ``"fast"``
     the graph of :mod:`.graph` alone (no callback), for benchmarking.
 
-Where the loop is not stable (:class:`~formulations.errors.NotStable` from the numpy path,
-including loops too lightly damped to resolve) the callback returns NaN for the value and its
-derivatives, never a number: IPOPT treats a non-finite value as a failed evaluation and cuts
-the step back, and a start point without an RMS ends that start at once
-(``Invalid_Number_Detected``). The fast graph instead returns finite but meaningless numbers
-at many such points (e.g. 4 of 16 Sobol starts of Z7, damping ratios ~1e-10), from which IPOPT
-may or may not walk into the stable region.
+Where the numpy path finds no RMS (:class:`~formulations.errors.NotStable`: an unstable loop,
+or, far more often with passive networks, one too lightly damped to resolve in double
+precision: 78 % of a random sample of the Z1 box, 4 of 16 Sobol starts of Z7, damping ratios
+~1e-10) the accurate route returns NaN for the value and its derivatives, never a number:
+IPOPT treats a non-finite value as a failed evaluation and cuts the step back, and a start
+point without an RMS ends that start at once (``Invalid_Number_Detected``). The hybrid route
+hands IPOPT the graph's numbers there instead (NaN where those are not finite), as the fast
+graph alone always did: they are a guide for IPOPT's path out of such regions, never a result
+(every optimum is re-evaluated by the numpy path, where such a point has no RMS and is
+infeasible). Refusing them too would end most starts in boxes like Z1's before their first step.
 
 The callbacks keep the last :data:`MEMO_POINTS` points and every result computed there, so the
 objective, the constraints and their derivatives at one point share one solve (IPOPT's functions
@@ -269,19 +272,23 @@ class Evaluator:
         self.route, self.net = route, _Network(model, vehicle, road)
         self.n_params, self.n_outputs = self.net.n_params, len(OUTPUTS)
         self._memo: OrderedDict = OrderedDict()
+        self._last_key, self._last = None, None
         #: evaluations by where their numbers came from (module notes)
         self.counts = {"fast": 0, "accurate": 0, "not_stable": 0, "fast_gradient": 0, "fast_hessian": 0}
 
     def point(self, u) -> _Point:
-        u = np.array(u, dtype=float).ravel()
+        u = np.asarray(u, dtype=float).ravel()
         key = u.tobytes()
+        if key == self._last_key:
+            return self._last
         pt = self._memo.get(key)
         if pt is None:
-            pt = self._memo[key] = _Point(self.net, u)
+            pt = self._memo[key] = _Point(self.net, u.copy())
             if len(self._memo) > MEMO_POINTS:
                 self._memo.popitem(last=False)
         else:
             self._memo.move_to_end(key)
+        self._last_key, self._last = key, pt
         return pt
 
     def shape(self, order: int) -> tuple[int, int]:
@@ -297,13 +304,17 @@ class Evaluator:
 
     def _compute(self, pt: _Point, order: int) -> np.ndarray:
         hybrid = self.route == "hybrid"
-        if hybrid and order > 0 and pt.in_band:
+        if hybrid and pt.in_band:
             self.counts["fast"] += 1
             return self.net.fast(pt.u, order)
         try:
             out = pt.accurate(min(order, 1) if hybrid else order)
         except NotStable:
             self.counts["not_stable"] += 1
+            if hybrid:
+                # a guide for IPOPT's path, never a result (module notes)
+                out = self.net.fast(pt.u, order)
+                return out if np.all(np.isfinite(out)) else np.full(self.shape(order), np.nan)
             return np.full(self.shape(order), np.nan)
         if hybrid and order == 2:
             self.counts["fast_hessian"] += 1
