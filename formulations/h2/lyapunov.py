@@ -198,7 +198,7 @@ def output_variances(A, B, C) -> np.ndarray:
 
 
 def rms_from_state_space(A, B, C, noise_intensity: float) -> RMS:
-    return RMS(*np.sqrt(noise_intensity * output_variances(A, B, C)))
+    return RMS(*(float(v) for v in np.sqrt(noise_intensity * output_variances(A, B, C))))
 
 
 def is_stable(A: np.ndarray, B: np.ndarray | None = None, C: np.ndarray | None = None) -> bool:
