@@ -277,13 +277,14 @@ class Evaluator:
         self.counts = {"fast": 0, "accurate": 0, "not_stable": 0, "fast_gradient": 0, "fast_hessian": 0}
 
     def point(self, u) -> _Point:
-        u = np.asarray(u, dtype=float).ravel()
-        key = u.tobytes()
+        return self._point(np.asarray(u, dtype=float).ravel().tobytes())
+
+    def _point(self, key: bytes) -> _Point:
         if key == self._last_key:
             return self._last
         pt = self._memo.get(key)
         if pt is None:
-            pt = self._memo[key] = _Point(self.net, u.copy())
+            pt = self._memo[key] = _Point(self.net, np.frombuffer(key, dtype=float).copy())
             if len(self._memo) > MEMO_POINTS:
                 self._memo.popitem(last=False)
         else:
@@ -296,10 +297,14 @@ class Evaluator:
         return [(m, 1), (m, k), (m * k, k)][order]
 
     def __call__(self, u, order: int) -> np.ndarray:
-        pt = self.point(u)
+        return self.flat(np.asarray(u, dtype=float).ravel().tobytes(), order).reshape(self.shape(order), order="F")
+
+    def flat(self, key: bytes, order: int) -> np.ndarray:
+        """The result of ``order`` at the point whose float64 bytes are ``key``, column-major flat."""
+        pt = self._point(key)
         out = pt.results.get(order)
         if out is None:
-            out = pt.results[order] = self._compute(pt, order)
+            out = pt.results[order] = self._compute(pt, order).ravel(order="F")
         return out
 
     def _compute(self, pt: _Point, order: int) -> np.ndarray:
@@ -358,8 +363,7 @@ class _Callback(ca.Callback):
     def eval_buffer(self, arg, res):
         # CasADi's own buffers (no DM conversion): IPOPT's functions call the callbacks ~50
         # times per iteration, mostly at points whose results are already kept
-        out = self.ev(np.frombuffer(arg[0], dtype=float), self.order)
-        np.frombuffer(res[0], dtype=float)[:] = out.ravel(order="F")
+        np.frombuffer(res[0], dtype=float)[:] = self.ev.flat(bytes(arg[0]), self.order)
         return 0
 
     def has_jacobian(self):

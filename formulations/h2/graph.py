@@ -42,8 +42,8 @@ to 1e17; about half of the stable points of that box, and most of its stable cor
 no double-precision vech solve is reliable: measured errors go up to 1e-1, 1e-2 even
 at exact damping ratios above 1e-9, and further double-precision refinement
 stagnates. The numpy path resolves those points with extended-precision refinement;
-:func:`evaluate_casadi` hands them to it, and graph users (IPOPT) should keep designs
-in the trusted band or re-check optima with :func:`formulations.h2.lyapunov.evaluate`.
+:func:`evaluate_casadi` hands them to it, and :mod:`formulations.h2.accurate` gives
+IPOPT (through ``Table2.casadi_nlp()``) that path's values with refined derivatives there.
 
 Stability. The graph evaluates whatever the linear system gives: for an unstable
 loop it returns a finite but meaningless number (or NaN). The CasADi value is only
