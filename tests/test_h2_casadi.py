@@ -205,7 +205,10 @@ def test_bench_eval_json(capsys):
     assert set(payload["median_us"]) == {"numpy", "python_control", "scipy_lyapunov"} | routes
     assert set(payload["median_us_outside_band"]) == routes
     assert all(v > 0 for v in [*payload["median_us"].values(), *payload["median_us_outside_band"].values()])
-    assert payload["ratio_python_control_over_casadi_value"] > 0
+    med = payload["median_us"]
+    # the ratio is what its name says, of the medians printed beside it
+    assert payload["ratio_python_control_over_casadi_value"] == pytest.approx(
+        med["python_control"] / med["casadi_value"], rel=1e-9)
     band = payload["trusted_band"]
     assert band["n_points"] == 512 and 0 < band["n_stable"] <= 512
     # the Z7 box: about half of its stable points lie outside the band (module notes of graph.py)
