@@ -15,14 +15,13 @@ on the ``n(n+1)/2`` unknowns of the symmetric ``P`` (the Kronecker operator
 and ``r`` come from an ``SX`` function of ``p``; the solve is an ``MX``
 :class:`casadi.Linsol` node with CasADi's sparse Householder QR (plugin ``"qr"``),
 and CasADi differentiates through it exactly (forward and adjoint solves with
-the same matrix). Measured for the 11-state loop of the Z7 netlist (value only,
-called through a CasADi buffer): symbolic ``SX`` QR 570 us (282k instructions),
-``symbolicqr`` 610 us, ``lapacklu`` 27 us, ``qr`` 13 us; ``csparse`` was
-rejected because its LU, which pivots only on tiny pivots, was 11 % wrong at an
-ordinary interior point. Solving the blocks of the block-triangular (``btf``) form
-of ``M`` separately (one 47 x 47 and one 10 x 10 block plus nine scalars for n = 11)
-saved 9 % of the value time but made gradient and Jacobian 20-25 % slower, so ``M``
-is factorized whole.
+the same matrix). For the 11-state loop of the Z7 netlist the symbolic ``SX`` QR and
+``symbolicqr`` were tens of times slower than the numeric ``qr`` plugin and ``lapacklu``
+about twice as slow; ``csparse`` was rejected because its LU, which pivots only on tiny
+pivots, was 11 % wrong at an ordinary interior point. Solving the blocks of the
+block-triangular (``btf``) form of ``M`` separately saved a little value time but made
+gradient and Jacobian slower, so ``M`` is factorized whole (``hmdv bench-eval`` measures
+the routes; the README keeps the figures).
 
 Accuracy. One QR solve of the vech system loses up to ~1e-4 relative in the RMS at
 widely graded points of the element box (eigenvalues from 1 to 1e12 rad/s); row/column
@@ -397,8 +396,8 @@ class BufferedFunction:
     """Low-overhead repeated calls of a CasADi function of one dense vector input.
 
     ``f = BufferedFunction(rms_function(model)); out = f(p)`` evaluates through
-    :meth:`casadi.Function.buffer` (no per-call argument conversion, ~1 us instead of
-    ~15 us of Python overhead) and returns *views* of preallocated outputs (dense outputs
+    :meth:`casadi.Function.buffer` (no per-call argument conversion, which dominates the
+    Python overhead of a call) and returns *views* of preallocated outputs (dense outputs
     with their matrix shape, sparse ones as their nonzeros): copy them to keep them.
     """
 
