@@ -1,0 +1,181 @@
+"""What the atlas shows: ``atlas.md``, ``atlas.csv``, ``atlas.json`` and ``atlas.png`` in the output folder."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from ..options import write_json
+from .families import family_of
+from .result import AtlasResult
+
+CSV_COLUMNS = ("rank", "name", "netlist", "n_L", "n_C", "n_reactive", "series_parallel", "irreducible",
+               "paper_name", "feasible", "J", "violation", "BA", "SWS", "DTL", "values", "at_bounds",
+               "reduces_to", "family", "positive_real", "passivity", "in_trusted_band", "n_solves", "n_evals",
+               "wall_s", "infeasible_reason")
+
+
+def write_outputs(result: AtlasResult, out_dir) -> dict[str, Path]:
+    """Write the four files; returns their paths by kind."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"json": write_json(out / "atlas.json", result), "csv": write_csv(result, out / "atlas.csv"),
+             "png": plot(result, out / "atlas.png")}
+    paths["md"] = out / "atlas.md"
+    paths["md"].write_text(markdown(result))
+    return paths
+
+
+def _fmt(x, spec=".6g") -> str:
+    return "-" if x is None else format(x, spec)
+
+
+def _values(values: dict) -> str:
+    return ", ".join(f"{k}={v:.4g}" for k, v in values.items())
+
+
+def write_csv(result: AtlasResult, path) -> Path:
+    fam = family_of(result.families)
+    with Path(path).open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(CSV_COLUMNS)
+        for rank, r in enumerate(result.ranked(), 1):
+            rms = r.rms.to_dict() if r.rms is not None else {}
+            w.writerow([rank, r.name, r.netlist, r.n_L, r.n_C, r.n_reactive, r.series_parallel, r.irreducible,
+                        r.paper_name or "", r.feasible, _fmt(r.J, ".10g"), _fmt(r.violation, ".6g"),
+                        *(_fmt(rms.get(k), ".8g") for k in ("BA", "SWS", "DTL")),
+                        "; ".join(f"{k}={v:.8g}" for k, v in r.values.items()),
+                        "; ".join(f"{k}={v}" for k, v in r.at_bounds.items()), r.reduces_to or "",
+                        fam.get(r.name, ""), r.positive_real,
+                        r.passivity.reason_code if r.passivity else "", r.in_trusted_band, r.n_solves, r.n_evals,
+                        f"{r.wall_s:.3f}", r.infeasible_reason or ""])
+    return Path(path)
+
+
+def _table(rows, header) -> list[str]:
+    # a "|" in a cell (a parallel connection) would end the cell, even inside a code span
+    cells = lambda r: "| " + " | ".join(str(c).replace("|", "\\|") for c in r) + " |"
+    return [cells(header), "|" + "---|" * len(header), *(cells(r) for r in rows)]
+
+
+def _best_by(result: AtlasResult, group) -> dict:
+    best = {}
+    for r in result.ranked():
+        if r.feasible:
+            best.setdefault(group(r), r)
+    return dict(sorted(best.items()))
+
+
+def markdown(result: AtlasResult) -> str:
+    """The atlas report: Z0* to beat, the best by size and by mix, the families, the ranking."""
+    p, c, z = result.point, result.counts(), result.z0_star
+    fam = family_of(result.families)
+    s = result.settings
+    lines = [
+        f"# Topology atlas: {c['networks']} networks, one resistor and up to {s['max_reactive']} reactive elements",
+        "",
+        f"Operating point: {p.speed_m_s:g} m/s, noise intensity {p.noise_intensity:g}, baseline damper "
+        f"{p.baseline_damping_Ns_per_m:g} N s/m, motor constant {p.motor_constant:g}, box `{p.box.name}` "
+        f"(L {list(p.box.inductance_H)} H, C {list(p.box.capacitance_F)} F, R {list(p.box.resistance_ohm)} ohm).",
+        f"Each network: multi-start IPOPT from {s['starts']} scrambled Sobol starts (seed {s['seed']}) and the "
+        f"{s['corners']} box corners, at most {s['max_iter']} iterations a start; every optimum re-evaluated by "
+        "the numpy path. J = DTL/DTL_pas subject to BA, SWS, DTL no worse than the baseline.",
+        "",
+        f"**Line to beat: Z0\\* (the retuned damper, c = {z.damping_Ns_per_m:.5g} N s/m), J = {z.J:.6f}.** "
+        f"{c['beat_z0_star']} of {c['networks']} networks beat it"
+        + (f", the best by {100 * c['best_gain_over_z0_star']:.3f} %." if c["beat_z0_star"] else "."),
+        "",
+        f"- feasible: {c['feasible']}, infeasible: {c['infeasible']}; distinct optimal designs (families): "
+        f"{c['families']}",
+        f"- IPOPT solves: {c['ipopt_solves']}, evaluations: {c['evaluations']}; optima outside the CasADi "
+        f"trusted band: {c['optima_outside_trusted_band']} (IPOPT end points outside it: "
+        f"{c['starts_outside_trusted_band']} of {c['ipopt_solves']})",
+        f"- optima not confirmed positive real: {c['not_positive_real']} (every passive network is positive "
+        "real: each one is a verifier or evaluator bug, listed below); starts where the evaluator raised: "
+        f"{c['evaluator_errors']} (listed below)",
+        f"- wall time {result.wall_s:.1f} s ({result.n_solved} solved, {result.n_resumed} resumed; "
+        f"{result.scheduler}, start-up {result.cluster_startup_s:.1f} s)",
+        "",
+    ]
+    if c["beat_z0_star"]:
+        gains = [(z.J - r.J) / z.J * 100 for r in result.beating_z0()]
+        lines += [f"Gain over Z0\\* of the networks that beat it: best {max(gains):.3f} %, median "
+                  f"{float(np.median(gains)):.3f} %, smallest {min(gains):.3g} %.", ""]
+    row = lambda label, r: [label, f"`{r.name}`", f"{r.J:.6f}", f"{100 * (z.J - r.J) / z.J:+.3f} %",
+                            f"`{r.reduces_to}`", _values(r.values)]
+    head = ["", "network", "J", "vs Z0*", "reduces to", "values (SI)"]
+    lines += ["## Best network for each number of reactive elements", ""]
+    lines += _table([row(str(k), r) for k, r in _best_by(result, lambda r: r.n_reactive).items()], ["K", *head[1:]])
+    lines += ["", "## Best network for each (inductors, capacitors) mix", ""]
+    lines += _table([row(f"{k[0]}L {k[1]}C", r) for k, r in _best_by(result, lambda r: (r.n_L, r.n_C)).items()],
+                    ["mix", *head[1:]])
+    lines += ["", "## The paper's nine", ""]
+    paper = sorted((r for r in result.networks if r.paper_name), key=lambda r: r.paper_name)
+    lines += _table([[r.paper_name, f"`{r.name}`", _fmt(r.J, ".6f") if r.feasible else "infeasible",
+                      f"`{r.reduces_to}`" if r.reduces_to else (r.infeasible_reason or "-")] for r in paper],
+                    ["", "network", "J", "reduces to / why infeasible"])
+    lines += ["", f"## Families ({len(result.families)} distinct optimal designs)", "",
+              "Networks whose optima reduce to the same network with J within 1e-4.", ""]
+    lines += _table([[str(i), f"`{f.reduces_to}`", f"{f.J:.6f}", str(f.size),
+                      ", ".join(f"`{m}`" for m in f.members[:4]) + (" ..." if f.size > 4 else "")]
+                     for i, f in enumerate(result.families)], ["#", "reduces to", "J", "networks", "members"])
+    failures = result.passivity_failures()
+    lines += ["", "## Verdicts that are not 'positive real'", ""]
+    lines += (["None: every optimum's admittance was confirmed positive real by all three methods."] if not failures
+              else _table([[f"`{r.name}`", f"`{r.netlist}`", _values(r.values), r.passivity.reason_code,
+                            r.passivity.reason] for r in failures],
+                          ["network", "netlist", "values", "code", "reason"]))
+    broken = [(r, e) for r in result.networks for e in r.evaluator_errors]
+    lines += ["", "## Evaluator errors", "",
+              "Starts at whose IPOPT end point the numpy evaluator raised (a bug in the evaluator; the start "
+              "is left out of the network's optimum). Each is reproduced by IPOPT from the x0 given (log10 "
+              "values in the order of the netlist's elements).", ""]
+    lines += (["None."] if not broken else
+              _table([[f"`{r.name}`", f"`{r.netlist}`", e["start"], ", ".join(f"{v:.6g}" for v in e["x0"]),
+                       e["error"]] for r, e in broken], ["network", "netlist", "start", "x0 (log10)", "error"]))
+    lines += ["", "## All networks ranked by J", ""]
+    lines += _table([[str(i), f"`{r.name}`", str(r.n_L), str(r.n_C), "sp" if r.series_parallel else "bridge",
+                      "yes" if r.irreducible else "", _fmt(r.J, ".6f") if r.feasible else
+                      f"infeasible (violation {_fmt(r.violation, '.3g')})",
+                      f"`{r.reduces_to}`" if r.reduces_to else (r.infeasible_reason or ""),
+                      str(fam.get(r.name, "")), ", ".join(f"{k} {v}" for k, v in r.at_bounds.items())]
+                     for i, r in enumerate(result.ranked(), 1)],
+                    ["rank", "network", "L", "C", "kind", "irreducible", "J", "reduces to", "family", "at bounds"])
+    return "\n".join(lines) + "\n"
+
+
+def plot(result: AtlasResult, path) -> Path:
+    """J against the number of reactive elements: series-parallel and bridges told apart, the paper's
+    nine labelled, Z0* as the line to beat (infeasible networks are not drawn)."""
+    import matplotlib  # heavy: only the figure needs it
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7.5, 4.8))
+    ax = fig.add_subplot()
+    rng = np.random.default_rng(0)  # horizontal jitter only, to separate the points of one K
+    for sp, marker, label in ((True, "o", "series-parallel"), (False, "^", "bridge")):
+        rs = [r for r in result.feasible if r.series_parallel == sp]
+        if rs:
+            k = np.array([r.n_reactive for r in rs]) + rng.uniform(-0.2, 0.2, len(rs))
+            ax.scatter(k, [r.J for r in rs], marker=marker, s=14, alpha=0.6, label=f"{label} ({len(rs)})")
+    for r in result.feasible:
+        if r.paper_name:
+            ax.annotate(r.paper_name, (r.n_reactive, r.J), xytext=(6, 0), textcoords="offset points", fontsize=8)
+            ax.plot([r.n_reactive], [r.J], "k+", ms=9)
+    ax.axhline(result.z0_star.J, color="C3", ls="--", lw=1, label=f"Z0* (retuned damper) J = {result.z0_star.J:.4f}")
+    ax.set_xlabel("number of reactive elements")
+    ax.set_ylabel("J = DTL / DTL_pas at the optimum")
+    ax.set_xticks(range(0, int(result.settings["max_reactive"]) + 1))
+    n_inf = len(result.networks) - len(result.feasible)
+    ax.set_title(f"Atlas, box {result.point.box.name}: {len(result.feasible)} feasible networks "
+                 f"({n_inf} infeasible not drawn)", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    return Path(path)
+
+
+__all__ = ["markdown", "plot", "write_csv", "write_outputs"]

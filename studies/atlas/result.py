@@ -1,0 +1,89 @@
+"""The typed result of a whole atlas run."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from formulations.operating_point import OperatingPoint
+from formulations.problems.retuned import RetunedDamper
+
+from .families import Family
+from .record import NetworkResult
+
+#: a network "beats" Z0* where its J is lower by more than this, relative (a resistor alone is Z0*
+#: itself, J equal to within the solvers' tolerance)
+BEAT_RTOL = 1e-4
+
+
+@dataclass(frozen=True)
+class AtlasResult:
+    """Every network's result (in enumeration order), the families, Z0* and what produced them.
+
+    ``n_solved`` networks were solved in this run, ``n_resumed`` read back from the checkpoint;
+    ``wall_s`` is this run's wall time, Dask start-up included (``cluster_startup_s``).
+    """
+
+    point: OperatingPoint
+    networks: tuple[NetworkResult, ...]
+    families: tuple[Family, ...]
+    z0_star: RetunedDamper
+    settings: dict
+    n_solved: int
+    n_resumed: int
+    wall_s: float
+    cluster_startup_s: float
+    scheduler: str
+
+    @property
+    def feasible(self) -> tuple[NetworkResult, ...]:
+        return tuple(r for r in self.networks if r.feasible)
+
+    def ranked(self) -> list[NetworkResult]:
+        """Feasible networks by J, then the infeasible ones by least violation (undefined last)."""
+        def key(r):
+            if r.feasible:
+                return (0, r.J, r.name)
+            return (1, float("inf") if r.violation is None else r.violation, r.name)
+        return sorted(self.networks, key=key)
+
+    def beating_z0(self) -> list[NetworkResult]:
+        """Feasible networks whose J is below Z0*'s by more than :data:`BEAT_RTOL` (relative), best first."""
+        line = self.z0_star.J * (1 - BEAT_RTOL)
+        return [r for r in self.ranked() if r.feasible and r.J < line]
+
+    def passivity_failures(self) -> list[NetworkResult]:
+        """Optima of passive networks whose admittance was not confirmed positive real (a verifier or
+        evaluator bug, since every passive network is positive real)."""
+        return [r for r in self.networks if r.passivity is not None and not r.passivity.positive_real]
+
+    def counts(self) -> dict:
+        solved = [r for r in self.networks]
+        n_evals = sum(r.n_evals for r in solved)
+        task_s = sum(r.wall_s for r in solved)
+        beat = self.beating_z0()
+        z = self.z0_star.J
+        return {
+            "networks": len(self.networks), "feasible": len(self.feasible),
+            "infeasible": len(self.networks) - len(self.feasible),
+            "families": len(self.families),
+            "beat_z0_star": len(beat),
+            "best_gain_over_z0_star": (z - beat[0].J) / z if beat else None,
+            "ipopt_solves": sum(r.n_solves for r in solved), "evaluations": n_evals,
+            "task_seconds": task_s,
+            "evaluations_per_task_second": n_evals / task_s if task_s else None,
+            "optima_outside_trusted_band": sum(r.in_trusted_band is False for r in solved),
+            "starts_outside_trusted_band": sum(r.n_starts_outside_band for r in solved),
+            "not_positive_real": len(self.passivity_failures()),
+            "evaluator_errors": sum(len(r.evaluator_errors) for r in solved),
+        }
+
+    def to_dict(self) -> dict:
+        return {"operating_point": self.point.to_dict(), "settings": dict(self.settings),
+                "networks": [r.to_dict() for r in self.networks],
+                "families": [f.to_dict() for f in self.families],
+                "z0_star": {"J": self.z0_star.J, "damping_Ns_per_m": self.z0_star.damping_Ns_per_m,
+                            "feasible": self.z0_star.feasible},
+                "counts": self.counts(), "n_solved": self.n_solved, "n_resumed": self.n_resumed,
+                "scheduler": self.scheduler, "cluster_startup_s": self.cluster_startup_s, "wall_s": self.wall_s}
+
+
+__all__ = ["AtlasResult", "BEAT_RTOL"]

@@ -1,0 +1,174 @@
+"""One network of the atlas: multi-start IPOPT on the Table 2 problem, verified and reduced.
+
+Starts (log10 element values, in the problem's parameter order):
+
+* ``starts`` scrambled Sobol points of the box (seeded; :func:`solvers.multistart.sobol_starts`);
+* the kind-wise corners: every element of one kind (L, C or R) on the same bound, every
+  combination of the kinds present -- at most 2^3 = 8 corners, among them all-lower and
+  all-upper, instead of the 2^n corners of the box. They are cheap (about 0.05 s a solve) and
+  they are where the optima of the bridges lie: many elements on a bound, same-kind elements
+  on the same one.
+
+Each start is one IPOPT solve in this process (the task is the unit of work on Dask), at most
+:data:`MAX_ITER` iterations; IPOPT's end point is re-evaluated by the numpy path
+(``problem.evaluate``), which alone decides J and feasibility.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+import time
+
+import numpy as np
+
+from formulations.atlas import AtlasNetwork
+from formulations.h2.lyapunov import in_trusted_band
+from formulations.model.netlist import Netlist
+from formulations.operating_point import OperatingPoint
+from formulations.passivity import check_netlist
+from formulations.problems import table2 as t2
+from formulations.problems.pareto import damper_paths
+from solvers import get_solver
+from solvers.multistart import sobol_starts
+
+from ..problems import SuspensionProblem
+from .record import NetworkResult, Passivity
+from .reduce import reduce_optimum
+
+DEFAULT_STARTS = 16
+DEFAULT_SEED = 0
+#: IPOPT iteration limit per start: the solves that converge take well under 200 iterations; the
+#: ones that hit a limit are stuck far from any optimum
+MAX_ITER = 500
+#: an element is "at a bound" within this many decades of it (as for the reduction candidates)
+AT_BOUND_DECADES = 1e-3
+#: starts within this relative J of the best feasible one "reached" it
+REACHED_RTOL = 1e-4
+NO_DAMPING_PATH = ("every a-b path through the resistor passes a capacitor: no damping path at body "
+                   "frequencies, so SWS <= SWS_pas cannot hold")
+
+
+def kindwise_corners(names, lower, upper) -> list[tuple[str, np.ndarray]]:
+    """The corners where all elements of one kind share a bound, labelled e.g. ``"L-C+R-"``.
+
+    Examples
+    --------
+    >>> [label for label, _ in kindwise_corners(("R", "C1"), [-9, -9], [3, -0.1])]
+    ['C-R-', 'C-R+', 'C+R-', 'C+R+']
+    """
+    kinds = sorted({n[0] for n in names})
+    out = []
+    for sides in itertools.product("-+", repeat=len(kinds)):
+        side = dict(zip(kinds, sides))
+        x = np.array([hi if side[n[0]] == "+" else lo for n, lo, hi in zip(names, lower, upper)], float)
+        out.append(("".join(k + side[k] for k in kinds), x))
+    return out
+
+
+def start_points(problem, starts: int, seed: int) -> list[tuple[str, np.ndarray]]:
+    """(label, x0) of every start: ``sobol0..`` then the kind-wise corners."""
+    sobol = sobol_starts(problem, starts, seed) if starts else np.zeros((0, problem.dim))
+    return ([(f"sobol{i}", x) for i, x in enumerate(sobol)]
+            + kindwise_corners(problem.table2.names, problem.lower, problem.upper))
+
+
+def at_bounds(values: dict, point: OperatingPoint, decades: float = AT_BOUND_DECADES) -> dict[str, str]:
+    """{element: "lower" | "upper"} for the elements within ``decades`` (log10) of a bound.
+
+    >>> at_bounds({"R": 1e3, "C1": 1e-3}, OperatingPoint.at())
+    {'R': 'upper'}
+    """
+    out = {}
+    for name, v in values.items():
+        lo, hi = point.box.bounds(name)
+        if math.log10(v) - math.log10(lo) <= decades:
+            out[name] = "lower"
+        elif math.log10(hi) - math.log10(v) <= decades:
+            out[name] = "upper"
+    return out
+
+
+def _trusted(table2: t2.Table2, values: dict) -> bool:
+    road = table2.road
+    A = table2.model.state_space(table2.vehicle, values, road.decay_per_s, road.gain)[0]
+    return in_trusted_band(A)
+
+
+def _rank(r) -> tuple:
+    """Best first: feasible by J, then by least (finite) violation, then undefined points."""
+    if r.feasible:
+        return (0, r.f)
+    g = np.asarray(r.g, float)
+    if math.isfinite(r.f) and np.all(np.isfinite(g)):
+        return (1, float(np.sum(np.maximum(g, 0.0))))
+    return (2, 0.0)
+
+
+def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DEFAULT_STARTS,
+                  seed: int = DEFAULT_SEED, max_iter: int = MAX_ITER) -> NetworkResult:
+    """Optimise, verify and reduce one network at ``point`` (one Dask task; runs in-process).
+
+    Parameters
+    ----------
+    network
+        The network (name, netlist, kinds) of :func:`formulations.atlas.enumerate_networks`.
+    point
+        Operating point, whose box bounds the search.
+    starts, seed
+        Number of scrambled Sobol starts and their seed; the kind-wise corners are added.
+    max_iter
+        IPOPT iteration limit per start.
+
+    Returns
+    -------
+    NetworkResult
+    """
+    t0 = time.perf_counter()
+    netlist = Netlist.parse(network.netlist)
+    problem = SuspensionProblem(network.name, t2.table2_problem(netlist, point))
+    table2 = problem.table2
+    ipopt = get_solver("ipopt")
+    labelled = start_points(problem, starts, seed)
+    results, errors = [], []
+    for label, x in labelled:
+        try:
+            results.append(ipopt(problem, x0=x, budget=max_iter, seed=seed))
+        except np.linalg.LinAlgError as exc:
+            # an evaluator bug at IPOPT's end point (e.g. a singular Gram matrix in the deflation of
+            # conserved charges): kept with the start that reproduces it and listed in atlas.md
+            errors.append({"start": label, "x0": x.tolist(), "error": f"{type(exc).__name__}: {exc}"})
+    if not results:
+        raise RuntimeError(f"{network.name}: the evaluator failed at every start: {errors}")
+    labelled = [lx for lx in labelled if lx[0] not in {e["start"] for e in errors}]
+    outside = sum(not _trusted(table2, table2.values(r.x)) for r in results)
+    i_best = min(range(len(results)), key=lambda i: _rank(results[i]))
+    best = results[i_best]
+    values = table2.values(best.x)
+    rms = table2.rms(best.x)
+    defined = rms is not None and math.isfinite(best.f)
+    J = float(best.f) if defined else None
+    violation = float(np.sum(np.maximum(best.g, 0.0))) if defined else None
+    reached = sum(r.feasible and abs(r.f - best.f) <= REACHED_RTOL * abs(best.f) for r in results) \
+        if best.feasible else 0
+    n_evals = sum(r.n_evals for r in results)
+    reduction = None
+    if best.feasible:
+        reduction, n_red = reduce_optimum(netlist, values, J, point)
+        n_evals += n_red
+    verdict = check_netlist(netlist, values)
+    passivity = Passivity(verdict.positive_real, verdict.agree, verdict.reason_code.value, verdict.reason)
+    reason = None if best.feasible or damper_paths(netlist) else NO_DAMPING_PATH
+    return NetworkResult(
+        name=network.name, netlist=network.netlist, n_L=network.n_L, n_C=network.n_C,
+        series_parallel=network.series_parallel, irreducible=network.irreducible,
+        paper_name=network.paper_name, point=point, starts=int(starts), corners=len(labelled) - int(starts),
+        seed=int(seed), feasible=bool(best.feasible), J=J, violation=violation, values=values, rms=rms,
+        at_bounds=at_bounds(values, point), in_trusted_band=_trusted(table2, values) if defined else None,
+        n_starts_outside_band=int(outside), n_reached=int(reached), n_solves=len(results) + len(errors), n_evals=int(n_evals),
+        wall_s=time.perf_counter() - t0, infeasible_reason=reason, reduction=reduction, passivity=passivity,
+        best_start=labelled[i_best][0], n_grad_evals=int(sum(r.n_grad_evals for r in results)),
+        evaluator_errors=tuple(errors))
+
+
+__all__ = ["AT_BOUND_DECADES", "DEFAULT_SEED", "DEFAULT_STARTS", "MAX_ITER", "at_bounds", "kindwise_corners",
+           "solve_network", "start_points"]

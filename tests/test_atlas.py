@@ -1,0 +1,165 @@
+"""The topology atlas engine: every network once, the JSON it prints, resume after an interruption,
+reductions derived by hand, the physics of the verdicts, bad input. Small atlases only, in-process
+(``--scheduler sync``); the Dask paths are in test_atlas_dask.py."""
+
+import json
+import math
+
+import pytest
+
+from formulations.atlas import enumerate_networks
+from formulations.h2.lyapunov import evaluate
+from formulations.model.netlist import Netlist
+from formulations.model.quartercar import QuarterCar
+from formulations.operating_point import OperatingPoint
+from studies.atlas import run_atlas, solve_network
+from studies.atlas.reduce import reduce_optimum
+from studies.atlas.solve import at_bounds, kindwise_corners
+from studies.cli import main
+
+#: K = 1 by hand: the resistor alone, and R with one inductor or capacitor in series or in parallel
+K1_NAMES = {"R", "R + C1", "R | C1", "R + L1", "R | L1"}
+NETWORK_KEYS = {"name", "netlist", "n_L", "n_C", "series_parallel", "irreducible", "feasible", "J", "values",
+                "rms", "at_bounds", "reduces_to", "positive_real", "n_evals", "wall_s"}
+POINT = OperatingPoint.at()
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    out = tmp_path_factory.mktemp("atlas1")
+    return run_atlas(max_reactive=1, starts=3, scheduler="sync", out_dir=out, progress=False), out
+
+
+def by_name(result):
+    return {r.name: r for r in result.networks}
+
+
+def test_every_network_is_present_once_with_its_point(small):
+    result, out = small
+    names = [r.name for r in result.networks]
+    assert sorted(names) == sorted(K1_NAMES)
+    lines = [json.loads(line) for line in (out / "atlas.jsonl").read_text().splitlines()]
+    assert sorted(d["name"] for d in lines) == sorted(K1_NAMES)
+    assert all(OperatingPoint.from_dict(d["operating_point"]) == POINT for d in lines)
+    for f in ("atlas.md", "atlas.csv", "atlas.json", "atlas.png"):
+        assert (out / f).stat().st_size > 0
+    assert len((out / "atlas.csv").read_text().splitlines()) == 1 + len(K1_NAMES)
+
+
+def test_the_physics_of_the_small_atlas(small):
+    """R alone is Z0* (a damper k_t k_e / R); R in series with a capacitor has no damping path at body
+    frequencies (the inerter is at most 0.8 kg) and is infeasible; R | C1 adds an inerter and beats Z0*."""
+    result, _ = small
+    r = by_name(result)
+    z = result.z0_star
+    assert r["R"].feasible and math.isclose(r["R"].J, z.J, rel_tol=1e-4)
+    assert math.isclose(POINT.motor_constant / r["R"].values["R"], z.damping_Ns_per_m, rel_tol=1e-2)
+    assert not r["R + C1"].feasible and r["R + C1"].reduction is None
+    assert "passes a capacitor" in r["R + C1"].infeasible_reason and r["R + C1"].violation > 0
+    assert r["R | C1"].J < z.J * (1 - 1e-3) and r["R | C1"].at_bounds == {"C1": "upper"}
+    assert [b.name for b in result.beating_z0()][0] == "R | C1"
+    # every passive network is positive real
+    assert all(x.positive_real for x in result.networks), [x.passivity.reason for x in result.networks]
+    # the reported RMS is the numpy path's, straight through formulations.h2
+    for x in result.feasible:
+        rms = evaluate(QuarterCar(Netlist.parse(x.netlist)), x.values, POINT.road, POINT.vehicle)
+        assert math.isclose(rms.DTL, x.rms.DTL, rel_tol=1e-12)
+
+
+def test_an_inductor_at_its_lower_bound_is_a_short(small):
+    """R + L1 with L1 at 1e-9 H: a spring k_t k_e / L1 of about 1e9 N/m in series with the damper, i.e.
+    rigid: it reduces to R and shares R's family."""
+    result, _ = small
+    r = by_name(result)["R + L1"]
+    assert r.at_bounds == {"L1": "lower"}
+    assert r.reduces_to == "R" and r.reduction.replaced == {"L1": "short"}
+    family = next(f for f in result.families if "R" in f.members)
+    assert set(family.members) == {"R", "R + L1"}
+    assert len(result.families) == 3  # {R, R + L1}, {R | C1}, {R | L1}; R + C1 is infeasible
+
+
+def test_reductions_by_hand():
+    net = Netlist.parse("a-b:R a-b:C1")
+    values = {"R": 8.57e-4, "C1": 1e-9}  # a capacitor at its lower bound: an inerter of 1e-9 kg, an open
+    rms = evaluate(QuarterCar(net), values, POINT.road, POINT.vehicle)
+    base = evaluate(QuarterCar(None), {"c": POINT.baseline_damping_Ns_per_m}, POINT.road, POINT.vehicle)
+    red, _ = reduce_optimum(net, values, rms.DTL / base.DTL, POINT)
+    assert red.name == "R" and red.replaced == {"C1": "open"} and red.netlist == "a-b:R"
+    # a resistor at its lower bound is a short; what is left (L1 alone) has no damper: not kept
+    net = Netlist.parse("a-c:R c-b:L1")
+    values = {"R": 1e-9, "L1": 0.5}
+    red, _ = reduce_optimum(net, values, 1.0, POINT)
+    assert red.name == "R + L1" and red.replaced == {} and "not stable" in red.rejected["R"]
+    # the resistor alone at its lower bound would join the terminals: never kept
+    red, _ = reduce_optimum(Netlist.parse("a-b:R"), {"R": 1e-9}, 1.0, POINT)
+    assert red.name == "R" and "short" in red.rejected["R"]
+
+
+def test_corners_and_bounds():
+    labels = [lab for lab, _ in kindwise_corners(("L1", "R", "C1", "L2"), [-9] * 4, [0, 3, 0, 0])]
+    assert len(labels) == 8 and len(set(labels)) == 8
+    x = dict(kindwise_corners(("L1", "R", "C1", "L2"), [-9] * 4, [0, 3, 0, 0]))["C+L-R+"]
+    assert x.tolist() == [-9, 3, 0, -9]
+    assert at_bounds({"L1": 1e-9, "C1": 0.8, "R": 1.0}, POINT) == {"L1": "lower", "C1": "upper"}
+
+
+def test_resume_solves_only_what_is_missing(tmp_path):
+    first = run_atlas(max_reactive=1, starts=2, scheduler="sync", out_dir=tmp_path, progress=False)
+    store = tmp_path / "atlas.jsonl"
+    lines = store.read_text().splitlines()
+    kept = lines[:2] + [lines[2][: len(lines[2]) // 2]]  # an interruption cut the third line short
+    store.write_text("\n".join(kept) + "\n")
+    second = run_atlas(max_reactive=1, starts=2, scheduler="sync", out_dir=tmp_path, progress=False)
+    assert (second.n_solved, second.n_resumed) == (3, 2)
+    names = [json.loads(line)["name"] for line in store.read_text().splitlines()[:2] + store.read_text().splitlines()[3:]]
+    assert sorted(names) == sorted(K1_NAMES)
+    before = {r.name: r for r in first.networks}
+    for r in second.networks:
+        assert r.J == before[r.name].J
+    # other starts are another run: all solved again, the old lines kept
+    third = run_atlas(max_reactive=1, starts=3, seed=1, scheduler="sync", out_dir=tmp_path, progress=False,
+                      write=False)
+    assert third.n_solved == len(K1_NAMES)
+
+
+def test_cli_json_and_list(tmp_path, capsys):
+    assert main(["atlas", "--max-reactive", "1", "--starts", "2", "--scheduler", "sync", "--out", str(tmp_path),
+                 "--no-progress", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert {"operating_point", "networks", "families", "wall_s"} <= set(out)
+    assert len(out["networks"]) == len(K1_NAMES)
+    for d in out["networks"]:
+        assert NETWORK_KEYS <= set(d)
+    assert OperatingPoint.from_dict(out["operating_point"]) == POINT
+    assert sum(f["size"] for f in out["families"]) == sum(d["feasible"] for d in out["networks"])
+    assert main(["atlas", "--list", "--max-reactive", "1", "--json"]) == 0
+    listed = json.loads(capsys.readouterr().out)["networks"]
+    assert {d["name"] for d in listed} == K1_NAMES
+    assert all({"name", "netlist", "n_L", "n_C", "series_parallel", "irreducible"} <= set(d) for d in listed)
+
+
+def test_wide_box_is_recorded(tmp_path):
+    wide = OperatingPoint.at(box="wide")
+    net = next(n for n in enumerate_networks(1) if n.name == "R | C1")
+    r = solve_network(net, wide, starts=2)
+    assert r.point == wide and r.point.box.name == "wide"
+    assert r.values["C1"] > 0.8  # the wide box lets the inerter grow past the paper's bound
+    assert r.feasible and r.positive_real
+
+
+@pytest.mark.parametrize("argv", [["--max-reactive", "5", "--list"], ["--box", "huge"], ["--starts", "-1"],
+                                  ["--speed", "0"]])
+def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv):
+    with pytest.raises(SystemExit) if argv[0] in ("--starts", "--speed") else _no_raise():
+        code = main(["atlas", *argv, "--out", str(tmp_path), "--scheduler", "sync", "--no-progress"])
+        assert code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "error" in err
+
+
+class _no_raise:
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
