@@ -156,15 +156,18 @@ def plot(result: AtlasResult, path) -> Path:
     fig = Figure(figsize=(7.5, 4.8))
     ax = fig.add_subplot()
     rng = np.random.default_rng(0)  # horizontal jitter only, to separate the points of one K
+    x = {r.name: r.n_reactive + rng.uniform(-0.25, 0.25) for r in result.feasible}
     for sp, marker, label in ((True, "o", "series-parallel"), (False, "^", "bridge")):
         rs = [r for r in result.feasible if r.series_parallel == sp]
         if rs:
-            k = np.array([r.n_reactive for r in rs]) + rng.uniform(-0.2, 0.2, len(rs))
-            ax.scatter(k, [r.J for r in rs], marker=marker, s=14, alpha=0.6, label=f"{label} ({len(rs)})")
-    for r in result.feasible:
-        if r.paper_name:
-            ax.annotate(r.paper_name, (r.n_reactive, r.J), xytext=(6, 0), textcoords="offset points", fontsize=8)
-            ax.plot([r.n_reactive], [r.J], "k+", ms=9)
+            ax.scatter([x[r.name] for r in rs], [r.J for r in rs], marker=marker, s=14, alpha=0.6,
+                       label=f"{label} ({len(rs)})")
+    paper = sorted((r for r in result.feasible if r.paper_name), key=lambda r: r.J)
+    for i, r in enumerate(paper):
+        ax.plot([x[r.name]], [r.J], "k+", ms=9)
+        # labels fanned out vertically: the paper's nine share K = 4 and often one J
+        ax.annotate(r.paper_name, (x[r.name], r.J), xytext=(12, 10 * (i - (len(paper) - 1) / 2)),
+                    textcoords="offset points", fontsize=8, arrowprops={"arrowstyle": "-", "lw": 0.5})
     ax.axhline(result.z0_star.J, color="C3", ls="--", lw=1, label=f"Z0* (retuned damper) J = {result.z0_star.J:.4f}")
     ax.set_xlabel("number of reactive elements")
     ax.set_ylabel("J = DTL / DTL_pas at the optimum")

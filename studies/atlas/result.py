@@ -56,7 +56,7 @@ class AtlasResult:
         return [r for r in self.networks if r.passivity is not None and not r.passivity.positive_real]
 
     def counts(self) -> dict:
-        solved = [r for r in self.networks]
+        solved = self.networks
         n_evals = sum(r.n_evals for r in solved)
         task_s = sum(r.wall_s for r in solved)
         beat = self.beating_z0()
@@ -70,6 +70,7 @@ class AtlasResult:
             "ipopt_solves": sum(r.n_solves for r in solved), "evaluations": n_evals,
             "task_seconds": task_s,
             "evaluations_per_task_second": n_evals / task_s if task_s else None,
+            "evaluations_per_wall_second": n_evals / self.wall_s if self.wall_s else None,
             "optima_outside_trusted_band": sum(r.in_trusted_band is False for r in solved),
             "starts_outside_trusted_band": sum(r.n_starts_outside_band for r in solved),
             "not_positive_real": len(self.passivity_failures()),

@@ -37,9 +37,12 @@ from .reduce import reduce_optimum
 
 DEFAULT_STARTS = 16
 DEFAULT_SEED = 0
-#: IPOPT iteration limit per start: the solves that converge take well under 200 iterations; the
-#: ones that hit a limit are stuck far from any optimum
-MAX_ITER = 500
+#: IPOPT iteration limit per start. Converging solves take 30-180 iterations, most under 100; a
+#: start that runs longer is mostly wandering where the loop is unstable or in IPOPT's restoration
+#: phase on a network without a feasible design, at about 1.5 ms an iteration. On every 12th
+#: network of the atlas, 100 gave the same feasibility and the same J (within 1e-4) as 200, in
+#: 20 % less time (50.5 s against 63.1 s for the 60 networks; 200 took 25 % less than 500)
+MAX_ITER = 100
 #: an element is "at a bound" within this many decades of it (as for the reduction candidates)
 AT_BOUND_DECADES = 1e-3
 #: starts within this relative J of the best feasible one "reached" it
