@@ -67,7 +67,7 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     networks = enumerate_networks(max_reactive)
     out = Path(out_dir)
     store = AtlasStore(out / "atlas.jsonl")
-    key = {net.name: result_key(net.name, point, starts, seed) for net in networks}
+    key = {net.name: result_key(net.name, point, starts, seed, max_iter) for net in networks}
     todo = [net for net in networks if key[net.name] not in store]
     bar = tqdm(total=len(networks), initial=len(networks) - len(todo), desc="atlas", unit="network",
                disable=not progress, leave=False)
@@ -88,7 +88,8 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
                                    "max_iter": int(max_iter), "corners": CORNERS},
                          n_solved=len(todo), n_resumed=len(networks) - len(todo),
                          wall_s=time.perf_counter() - t0, cluster_startup_s=timing.get("cluster_startup_s", 0.0),
-                         scheduler=scheduler or f"LocalCluster({LOCAL_WORKERS} workers)")
+                         scheduler=("none: every network resumed" if not todo
+                                    else scheduler or f"LocalCluster({LOCAL_WORKERS} workers)"))
     if write:
         write_outputs(result, out)
     return result

@@ -87,7 +87,11 @@ def markdown(result: AtlasResult) -> str:
         + (f", the best by {100 * c['best_gain_over_z0_star']:.3f} %." if c["beat_z0_star"] else "."),
         "",
         f"- feasible: {c['feasible']}, infeasible: {c['infeasible']}; distinct optimal designs (families): "
-        f"{c['families']}",
+        f"{c['families']}, reducing to {c['distinct_reduced_networks']} distinct networks",
+        f"- networks whose J is worse than the optimum of the network they reduce to by more than 1e-4: "
+        f"{c['short_of_reduced_optimum']} (an element on a bound is not an exact short or open: each 1e-9 H "
+        "inductor in series with the resistor raises J by about 5e-5; hence several families can reduce "
+        "to one network)",
         f"- IPOPT solves: {c['ipopt_solves']}, evaluations: {c['evaluations']}; optima outside the CasADi "
         f"trusted band: {c['optima_outside_trusted_band']} (IPOPT end points outside it: "
         f"{c['starts_outside_trusted_band']} of {c['ipopt_solves']})",
@@ -168,6 +172,10 @@ def plot(result: AtlasResult, path) -> Path:
         # labels fanned out vertically: the paper's nine share K = 4 and often one J
         ax.annotate(r.paper_name, (x[r.name], r.J), xytext=(12, 10 * (i - (len(paper) - 1) / 2)),
                     textcoords="offset points", fontsize=8, arrowprops={"arrowstyle": "-", "lw": 0.5})
+    infeasible = sorted(r.paper_name for r in result.networks if r.paper_name and not r.feasible)
+    if infeasible:
+        ax.text(0.99, 0.02, f"infeasible: {', '.join(infeasible)}", transform=ax.transAxes, ha="right",
+                va="bottom", fontsize=8)
     ax.axhline(result.z0_star.J, color="C3", ls="--", lw=1, label=f"Z0* (retuned damper) J = {result.z0_star.J:.4f}")
     ax.set_xlabel("number of reactive elements")
     ax.set_ylabel("J = DTL / DTL_pas at the optimum")

@@ -67,7 +67,7 @@ class NetworkResult:
 
     Examples
     --------
-    >>> r = NetworkResult("R", "a-b:R", 0, 0, True, True, None, OperatingPoint.at(), 16, 2, 0, False, None,
+    >>> r = NetworkResult("R", "a-b:R", 0, 0, True, True, None, OperatingPoint.at(), 16, 2, 0, 100, False, None,
     ...                   0.5, {"R": 1.0}, None, {}, None, 0, 0, 0, 0, 0.0, None, None, None)
     >>> NetworkResult.from_dict(r.to_dict()) == r
     True
@@ -84,6 +84,7 @@ class NetworkResult:
     starts: int
     corners: int
     seed: int
+    max_iter: int
     feasible: bool
     J: float | None
     violation: float | None
@@ -116,7 +117,7 @@ class NetworkResult:
         return self.n_L + self.n_C
 
     def key(self) -> tuple:
-        return result_key(self.name, self.point, self.starts, self.seed)
+        return result_key(self.name, self.point, self.starts, self.seed, self.max_iter)
 
     def to_dict(self) -> dict:
         out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "point"}
@@ -139,10 +140,10 @@ class NetworkResult:
         return cls(point=OperatingPoint.from_dict(d["operating_point"]), **known)
 
 
-def result_key(name: str, point: OperatingPoint, starts: int, seed: int) -> tuple:
+def result_key(name: str, point: OperatingPoint, starts: int, seed: int, max_iter: int) -> tuple:
     """Identity of a network's result in the atlas store: the network, the operating point, the
-    number of Sobol starts and their seed."""
-    return (name, point.key(), int(starts), int(seed))
+    number of Sobol starts, their seed and IPOPT's iteration limit."""
+    return (name, point.key(), int(starts), int(seed), int(max_iter))
 
 
 __all__ = ["NetworkResult", "Passivity", "Reduction", "result_key"]

@@ -55,6 +55,23 @@ class AtlasResult:
         evaluator bug, since every passive network is positive real)."""
         return [r for r in self.networks if r.passivity is not None and not r.passivity.positive_real]
 
+    def short_of_reduced(self) -> list[tuple[NetworkResult, NetworkResult]]:
+        """(network, the atlas network it reduces to) where the network's J is worse than the reduced
+        network's own optimum by more than :data:`BEAT_RTOL`.
+
+        An element on a bound is not an exact short or open: a 1e-9 H inductor in series with the
+        resistor is a 1e9 N/m spring, which raises RMS BA by about 1.3e-5 (relative) by cutting its
+        slowly decaying high-frequency tail, so the resistor must move to keep BA <= BA_pas and J
+        rises by about 5e-5 per such inductor; several of them add up past 1e-4. The rest are
+        multi-starts that fell short of the optimum."""
+        by_name = {r.name: r for r in self.networks}
+        out = []
+        for r in self.feasible:
+            red = by_name.get(r.reduces_to)
+            if red is not None and red.feasible and r.J > red.J * (1 + BEAT_RTOL):
+                out.append((r, red))
+        return out
+
     def counts(self) -> dict:
         solved = self.networks
         n_evals = sum(r.n_evals for r in solved)
@@ -65,6 +82,8 @@ class AtlasResult:
             "networks": len(self.networks), "feasible": len(self.feasible),
             "infeasible": len(self.networks) - len(self.feasible),
             "families": len(self.families),
+            "distinct_reduced_networks": len({f.reduces_to for f in self.families}),
+            "short_of_reduced_optimum": len(self.short_of_reduced()),
             "beat_z0_star": len(beat),
             "best_gain_over_z0_star": (z - beat[0].J) / z if beat else None,
             "ipopt_solves": sum(r.n_solves for r in solved), "evaluations": n_evals,

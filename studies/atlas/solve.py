@@ -132,17 +132,17 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
     table2 = problem.table2
     ipopt = get_solver("ipopt")
     labelled = start_points(problem, starts, seed)
-    results, errors = [], []
+    labels, results, errors = [], [], []
     for label, x in labelled:
         try:
             results.append(ipopt(problem, x0=x, budget=max_iter, seed=seed))
+            labels.append(label)
         except np.linalg.LinAlgError as exc:
             # an evaluator bug at IPOPT's end point (e.g. a singular Gram matrix in the deflation of
             # conserved charges): kept with the start that reproduces it and listed in atlas.md
             errors.append({"start": label, "x0": x.tolist(), "error": f"{type(exc).__name__}: {exc}"})
     if not results:
         raise RuntimeError(f"{network.name}: the evaluator failed at every start: {errors}")
-    labelled = [lx for lx in labelled if lx[0] not in {e["start"] for e in errors}]
     outside = sum(not _trusted(table2, table2.values(r.x)) for r in results)
     i_best = min(range(len(results)), key=lambda i: _rank(results[i]))
     best = results[i_best]
@@ -163,15 +163,14 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
     reason = None if best.feasible or damper_paths(netlist) else NO_DAMPING_PATH
     return NetworkResult(
         name=network.name, netlist=network.netlist, n_L=network.n_L, n_C=network.n_C,
-        series_parallel=network.series_parallel, irreducible=network.irreducible,
-        paper_name=network.paper_name, point=point, starts=int(starts), corners=len(labelled) - int(starts),
-        seed=int(seed), feasible=bool(best.feasible), J=J, violation=violation, values=values, rms=rms,
+        series_parallel=network.series_parallel, irreducible=network.irreducible, paper_name=network.paper_name,
+        point=point, starts=int(starts), corners=len(labelled) - int(starts), seed=int(seed),
+        max_iter=int(max_iter), feasible=bool(best.feasible), J=J, violation=violation, values=values, rms=rms,
         at_bounds=at_bounds(values, point), in_trusted_band=_trusted(table2, values) if defined else None,
-        n_starts_outside_band=int(outside), n_reached=int(reached), n_solves=len(results) + len(errors), n_evals=int(n_evals),
+        n_starts_outside_band=int(outside), n_reached=int(reached), n_solves=len(labelled), n_evals=int(n_evals),
         wall_s=time.perf_counter() - t0, infeasible_reason=reason, reduction=reduction, passivity=passivity,
-        best_start=labelled[i_best][0], n_grad_evals=int(sum(r.n_grad_evals for r in results)),
+        best_start=labels[i_best], n_grad_evals=int(sum(r.n_grad_evals for r in results)),
         evaluator_errors=tuple(errors))
-
 
 __all__ = ["AT_BOUND_DECADES", "DEFAULT_SEED", "DEFAULT_STARTS", "MAX_ITER", "at_bounds", "kindwise_corners",
            "solve_network", "start_points"]

@@ -14,7 +14,7 @@ from .record import NetworkResult
 
 
 class AtlasStore:
-    """The results in ``path`` keyed by :meth:`NetworkResult.key` (name, operating point, starts, seed)."""
+    """The results in ``path`` keyed by :meth:`NetworkResult.key` (name, operating point, starts, seed, iteration limit)."""
 
     def __init__(self, path):
         self.path = Path(path)
