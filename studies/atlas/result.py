@@ -1,0 +1,109 @@
+"""The typed result of a whole atlas run."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from formulations.operating_point import OperatingPoint
+from formulations.problems.retuned import RetunedDamper
+
+from .families import Family
+from .record import NetworkResult
+
+#: a network "beats" Z0* where its J is lower by more than this, relative (a resistor alone is Z0*
+#: itself, J equal to within the solvers' tolerance)
+BEAT_RTOL = 1e-4
+
+
+@dataclass(frozen=True)
+class AtlasResult:
+    """Every network's result (in enumeration order), the families, Z0* and what produced them.
+
+    ``n_solved`` networks were solved in this run, ``n_resumed`` read back from the checkpoint;
+    ``wall_s`` is this run's wall time, Dask start-up included (``cluster_startup_s``).
+    """
+
+    point: OperatingPoint
+    networks: tuple[NetworkResult, ...]
+    families: tuple[Family, ...]
+    z0_star: RetunedDamper
+    settings: dict
+    n_solved: int
+    n_resumed: int
+    wall_s: float
+    cluster_startup_s: float
+    scheduler: str
+
+    @property
+    def feasible(self) -> tuple[NetworkResult, ...]:
+        return tuple(r for r in self.networks if r.feasible)
+
+    def ranked(self) -> list[NetworkResult]:
+        """Feasible networks by J, then the infeasible ones by least violation (undefined last)."""
+        def key(r):
+            if r.feasible:
+                return (0, r.J, r.name)
+            return (1, float("inf") if r.violation is None else r.violation, r.name)
+        return sorted(self.networks, key=key)
+
+    def beating_z0(self) -> list[NetworkResult]:
+        """Feasible networks whose J is below Z0*'s by more than :data:`BEAT_RTOL` (relative), best first."""
+        line = self.z0_star.J * (1 - BEAT_RTOL)
+        return [r for r in self.ranked() if r.feasible and r.J < line]
+
+    def passivity_failures(self) -> list[NetworkResult]:
+        """Optima of passive networks whose admittance was not confirmed positive real (a verifier or
+        evaluator bug, since every passive network is positive real)."""
+        return [r for r in self.networks if r.passivity is not None and not r.passivity.positive_real]
+
+    def short_of_reduced(self) -> list[tuple[NetworkResult, NetworkResult]]:
+        """(network, the atlas network it reduces to) where the network's J is worse than the reduced
+        network's own optimum by more than :data:`BEAT_RTOL`.
+
+        An element on a bound is not an exact short or open: a 1e-9 H inductor in series with the
+        resistor is a 1e9 N/m spring, which raises RMS BA by about 1.3e-5 (relative) by cutting its
+        slowly decaying high-frequency tail, so the resistor must move to keep BA <= BA_pas and J
+        rises by about 5e-5 per such inductor; several of them add up past 1e-4. The rest are
+        multi-starts that fell short of the optimum."""
+        by_name = {r.name: r for r in self.networks}
+        out = []
+        for r in self.feasible:
+            red = by_name.get(r.reduces_to)
+            if red is not None and red.feasible and r.J > red.J * (1 + BEAT_RTOL):
+                out.append((r, red))
+        return out
+
+    def counts(self) -> dict:
+        solved = self.networks
+        n_evals = sum(r.n_evals for r in solved)
+        task_s = sum(r.wall_s for r in solved)
+        beat = self.beating_z0()
+        z = self.z0_star.J
+        return {
+            "networks": len(self.networks), "feasible": len(self.feasible),
+            "infeasible": len(self.networks) - len(self.feasible),
+            "families": len(self.families),
+            "distinct_reduced_networks": len({f.reduces_to for f in self.families}),
+            "short_of_reduced_optimum": len(self.short_of_reduced()),
+            "beat_z0_star": len(beat),
+            "best_gain_over_z0_star": (z - beat[0].J) / z if beat else None,
+            "ipopt_solves": sum(r.n_solves for r in solved), "evaluations": n_evals,
+            "task_seconds": task_s,
+            "evaluations_per_task_second": n_evals / task_s if task_s else None,
+            "evaluations_per_wall_second": n_evals / self.wall_s if self.wall_s else None,
+            "optima_outside_trusted_band": sum(r.in_trusted_band is False for r in solved),
+            "starts_outside_trusted_band": sum(r.n_starts_outside_band for r in solved),
+            "not_positive_real": len(self.passivity_failures()),
+            "evaluator_errors": sum(len(r.evaluator_errors) for r in solved),
+        }
+
+    def to_dict(self) -> dict:
+        return {"operating_point": self.point.to_dict(), "settings": dict(self.settings),
+                "networks": [r.to_dict() for r in self.networks],
+                "families": [f.to_dict() for f in self.families],
+                "z0_star": {"J": self.z0_star.J, "damping_Ns_per_m": self.z0_star.damping_Ns_per_m,
+                            "feasible": self.z0_star.feasible},
+                "counts": self.counts(), "n_solved": self.n_solved, "n_resumed": self.n_resumed,
+                "scheduler": self.scheduler, "cluster_startup_s": self.cluster_startup_s, "wall_s": self.wall_s}
+
+
+__all__ = ["AtlasResult", "BEAT_RTOL"]
