@@ -90,3 +90,12 @@ def test_lossless_loop_is_not_stable():
     with pytest.raises(NotStable):
         evaluate(QuarterCar(net), {"L1": 1e-3, "C1": 0.1}, ROAD)
     assert exact_rms(net, {"L1": 1e-3, "C1": 0.1}, q=0.5) is None
+
+
+def test_two_conserved_charges_through_tiny_capacitors():
+    """Two capacitor cut-sets whose deflation directions agree to 1e-9 (found by the atlas): the
+    Gram matrix of the old projector was singular in double precision; the RMS is still exact."""
+    net = resolve("a-c:C1 c-b:R c-d:C2 d-e:C3 e-b:C4")
+    values = dict(C1=0.7557632415317644, R=0.09371803917098744, C2=1.0005290473032547e-09,
+                  C3=1.0009597928517475e-09, C4=0.7961939641940131)
+    assert check(net, values) <= 1e-6

@@ -114,6 +114,11 @@ class _CasadiOps:
         return ca.solve(ca.SX(_m(a)), ca.SX(_m(b)))
 
     @staticmethod
+    def orth(a):
+        """An orthonormal basis of the columns of ``a`` (CasADi's symbolic QR)."""
+        return ca.qr(ca.SX(_m(a)))[0]
+
+    @staticmethod
     def hcat(xs):
         return ca.horzcat(*[_m(x) for x in xs])
 

@@ -266,6 +266,7 @@ class _NumpyOps:
 
     mm = staticmethod(lambda a, b: np.asarray(a, dtype=float) @ np.asarray(b, dtype=float))
     solve = staticmethod(np.linalg.solve)
+    orth = staticmethod(lambda a: np.linalg.qr(np.asarray(a, dtype=float))[0])  # Householder: an orthonormal basis
     hcat = staticmethod(lambda xs: np.hstack([np.asarray(x, dtype=float) for x in xs]))
     vcat = staticmethod(lambda xs: np.vstack([np.asarray(x, dtype=float) for x in xs]))
     zeros = staticmethod(lambda r, c: np.zeros((r, c)))

@@ -109,8 +109,11 @@ class QuarterCar:
         psi = self.conserved
         if psi.shape[1]:
             phi = ops.div(ops.mm(E, ops.const(psi)), ops.col(root_d))
-            gram = ops.mm(ops.tr(phi), phi)
-            A_def = A_z - DEFLATION_RATE * ops.mm(phi, ops.solve(gram, ops.tr(phi)))
+            # the projector onto span(phi) from an orthonormal basis: phi (phi^T phi)^-1 phi^T is the
+            # same matrix, but the Gram matrix squares the condition number, and two conserved modes
+            # through tiny capacitors make it singular in double precision
+            q = ops.orth(phi)
+            A_def = A_z - DEFLATION_RATE * ops.mm(q, ops.tr(q))
         # full state [z; z_r]: v_source = -a z_r + g w
         A = ops.vcat([ops.hcat([A_def, -decay_per_s * b_z]),
                       ops.hcat([ops.zeros(1, n), ops.const(np.array([[-1.0]])) * decay_per_s])])
