@@ -26,14 +26,18 @@ from formulations.problems.table2 import table2_problem
 from . import analyses as an
 from . import bench
 from . import table2 as t2
+from .atlas import run_atlas
 from .options import dumps, jsonable
 from .pareto import all_fronts
 from .report import render
 from .store import RunStore
 
-#: the two budgets: bench seeds and front points
+#: the two budgets: bench seeds, front points and the atlas (largest number of reactive elements, starts)
 BENCH_SEEDS = {"quick": 1, "full": 3}
 PARETO_POINTS = {"quick": 12, "full": 30}
+ATLAS = {"quick": {"max_reactive": 3, "starts": 16}, "full": {"max_reactive": 4, "starts": 16}}
+#: the element boxes the atlas is run in: the paper's, and a wide one to tell its artefacts apart
+ATLAS_BOXES = ("paper", "wide")
 
 
 @dataclass(frozen=True)
@@ -149,6 +153,15 @@ def section_analyses(s: Study) -> dict:
     return out
 
 
+def section_atlas(s: Study) -> dict:
+    out = {}
+    for box in ATLAS_BOXES:
+        d = s.out / ("atlas" if box == "paper" else f"atlas_{box}")
+        result = run_atlas(point=s.point.replace(box=box), out_dir=d, progress=s.progress, **ATLAS[s.budget])
+        out[box] = {**jsonable(result), "files": {"png": str(d / "atlas.png"), "md": str(d / "atlas.md")}}
+    return _relative(out, s.out)
+
+
 #: the sections in the order they run and the report follows
 SECTIONS = (
     ("calibration", section_calibration),
@@ -158,6 +171,7 @@ SECTIONS = (
     ("passivity_paper", section_passivity_paper),
     ("pareto", section_pareto),
     ("analyses", section_analyses),
+    ("atlas", section_atlas),
 )
 SECTION_NAMES = tuple(name for name, _ in SECTIONS)
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from studies.analyses import BUDGETS
 from studies.options import add_operating_point_args, emit, operating_point_from
-from studies.study import BENCH_SEEDS, PARETO_POINTS, SECTION_NAMES, run_study
+from studies.study import ATLAS, BENCH_SEEDS, PARETO_POINTS, SECTION_NAMES, run_study
 
 
 def _budget_help(name: str) -> str:
@@ -11,7 +11,8 @@ def _budget_help(name: str) -> str:
     seeds = BENCH_SEEDS[name]
     return (f"{seeds} bench seed{'s' if seeds > 1 else ''}, {PARETO_POINTS[name]}-point fronts, "
             f"{'finer' if name == 'full' else 'coarse'} grids, the motor-constant sweep over "
-            f"{'all nine networks' if len(motor) == 9 else ', '.join(motor)}")
+            f"{'all nine networks' if len(motor) == 9 else ', '.join(motor)}, the atlas of networks with up to "
+            f"{ATLAS[name]['max_reactive']} reactive elements in the paper's and the wide box")
 
 
 def register(sub):

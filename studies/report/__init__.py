@@ -8,6 +8,7 @@ renders the paper-facing sections, :mod:`.analyses` the Section-4 analyses, and
 from __future__ import annotations
 
 from .analyses import analyses_section
+from .atlas import atlas_section
 from .conclusions import conclusions
 from .sections import bench_section, calibration, generic, misprints, passivity, table2_section
 
@@ -30,7 +31,8 @@ def render(results: dict, full: bool) -> str:
              misprints(results.get("networks")), table2_section(results.get("table2")), bench_section(results.get("bench")),
              passivity(results.get("passivity_paper")),
              generic("Pareto fronts of comfort against tyre load", results.get("pareto")),
-             analyses_section(results.get("analyses")), conclusions(results), _timings(results)]
+             analyses_section(results.get("analyses")), atlas_section(results.get("atlas")), conclusions(results),
+             _timings(results)]
     return "\n\n".join(p for p in parts if p) + "\n"
 
 

@@ -5,6 +5,7 @@ import math
 
 from formulations.paper import data as paper
 
+from .atlas import atlas_conclusion
 from .common import OUTPUTS, REPRODUCES_RTOL, paper_ba_ratios, pct
 
 
@@ -165,5 +166,6 @@ def conclusions(results) -> str:
         an.get("equivalent_damping_ratio") and _conclude_damping(an["equivalent_damping_ratio"]),
         _conclude_sensitivity(an.get("sensitivity_maps"), an.get("sensitivity_maps_paper_box")),
         an.get("time_domain") and _conclude_time_domain(an["time_domain"]),
+        atlas_conclusion(results.get("atlas")),
     ) if s]
     return "\n".join(lines)
