@@ -512,3 +512,19 @@ def test_paper_report_to_dict_keeps_todays_keys(report):
     assert z9["printed_verdict"]["positive_real"] is False and z9["printed_verdict"]["min_re"] < 0
     assert z9["printed_verdict"]["reason_code"] == "not_positive_real"
     json.dumps(d, allow_nan=False)
+
+
+def test_two_lc_branches_tuned_alike_are_distinct_simple_poles():
+    """Found by the atlas: R | (L1 + C1) | (L2 + C2) with the inductors equal to 7e-7 puts two simple
+    poles 3.4e-7 apart on the axis. Each LC branch is passive, so the network is positive real;
+    the sweep used to call the pair one repeated pole."""
+    values = {"R": 0.000765670685010985, "L1": 1.0027149242757979e-09, "C1": 0.7999998338622369,
+              "L2": 1.0027156000897897e-09, "C2": 0.7999998338623089}
+    v = check_netlist("a-b:R a-c:L1 c-b:C1 a-d:L2 d-b:C2", values)
+    assert v.positive_real and v.agree and v.sweep.ok
+
+
+def test_a_true_double_pole_on_the_axis_is_still_repeated_for_the_sweep():
+    v = check_coefficients(["1", "0"], ["1", "0", "2", "0", "1"])      # s / (s^2 + 1)^2
+    assert not v.positive_real
+    assert Defect.REPEATED_AXIS_POLE in v.sweep.codes and Defect.REPEATED_AXIS_POLE in v.algebraic.codes

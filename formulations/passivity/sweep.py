@@ -32,6 +32,10 @@ TOL = 1e-9
 #: roots place a true axis pole within ~1e-38, while corners of the SI box give RLC
 #: poles damped by as little as zeta ~ 1e-21 (not axis poles: the grid covers them)
 AXIS = 1e-30
+#: two axis poles closer than this (relative) are one repeated pole: a true double root splits into
+#: two 40-digit roots about 1e-20 apart, while two LC branches tuned alike by an optimiser (the
+#: atlas found inductors equal to 7e-7) give distinct simple poles that far apart or more
+REPEATED = 1e-15
 DPS = 40
 
 
@@ -279,7 +283,7 @@ def pole_problems(y: Admittance, poles) -> list[Finding]:
                            f"residue {float(y.num.LC() / y.den.LC()):.3g} at infinity"))
     axis = sorted((p for p in finite if abs(p.real) <= AXIS * abs(p) and p.imag > 0), key=lambda p: p.imag)
     for i, p in enumerate(axis):
-        if i and abs(p - axis[i - 1]) <= 1e-6 * abs(p):
+        if i and abs(p - axis[i - 1]) <= REPEATED * abs(p):
             out.append(Finding(Defect.REPEATED_AXIS_POLE, f"repeated pole at s = j{float(p.imag):.4g}"))
             continue
         r = _residue(y, p)
