@@ -28,7 +28,7 @@ from .families import families
 from .output import write_outputs
 from .record import result_key
 from .result import AtlasResult
-from .solve import DEFAULT_SEED, DEFAULT_STARTS, MAX_ITER, solve_network
+from .solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, MAX_ITER, solve_network
 from .store import AtlasStore
 
 LOCAL_WORKERS = 2
@@ -38,7 +38,7 @@ CORNERS = "kind-wise (all inductors, all capacitors and the resistor each on one
 
 def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: OperatingPoint | None = None,
               scheduler: str | None = None, out_dir=DEFAULT_OUT, progress: bool = True, seed: int = DEFAULT_SEED,
-              max_iter: int = MAX_ITER, write: bool = True) -> AtlasResult:
+              max_iter: int = MAX_ITER, write: bool = True, explore_route: str = EXPLORE_ROUTE) -> AtlasResult:
     """Optimise, verify, reduce and rank every network with one resistor and up to ``max_reactive``
     reactive elements.
 
@@ -49,6 +49,9 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     starts, seed, max_iter
         Sobol starts per network (the kind-wise corners are added), their seed, and IPOPT's
         iteration limit per start.
+    explore_route
+        CasADi route of the starts; the best start is polished on the accurate route
+        (:mod:`studies.atlas.solve`).
     point
         Operating point (default :meth:`OperatingPoint.at`).
     scheduler
@@ -67,7 +70,7 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     networks = enumerate_networks(max_reactive)
     out = Path(out_dir)
     store = AtlasStore(out / "atlas.jsonl")
-    key = {net.name: result_key(net.name, point, starts, seed, max_iter) for net in networks}
+    key = {net.name: result_key(net.name, point, starts, seed, max_iter, explore_route) for net in networks}
     todo = [net for net in networks if key[net.name] not in store]
     bar = tqdm(total=len(networks), initial=len(networks) - len(todo), desc="atlas", unit="network",
                disable=not progress, leave=False)
@@ -75,7 +78,7 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     try:
         # the largest networks first: they take longest, so the last tasks are short ones
         todo.sort(key=lambda n: -(n.n_L + n.n_C))
-        for res in _results(todo, point, starts, seed, max_iter, scheduler, timing):
+        for res in _results(todo, (point, starts, seed, max_iter, explore_route), scheduler, timing):
             store.add(res)
             bar.set_postfix_str(res.name, refresh=False)
             bar.update(1)
@@ -85,7 +88,7 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     fams, z0_star = families(results), best_damper(point)
     result = AtlasResult(point=point, networks=results, families=fams, z0_star=z0_star,
                          settings={"max_reactive": int(max_reactive), "starts": int(starts), "seed": int(seed),
-                                   "max_iter": int(max_iter), "corners": CORNERS},
+                                   "max_iter": int(max_iter), "corners": CORNERS, "explore_route": explore_route},
                          n_solved=len(todo), n_resumed=len(networks) - len(todo),
                          wall_s=time.perf_counter() - t0, cluster_startup_s=timing.get("cluster_startup_s", 0.0),
                          scheduler=("none: every network resumed" if not todo
@@ -95,13 +98,13 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     return result
 
 
-def _results(todo, point, starts, seed, max_iter, scheduler, timing):
+def _results(todo, args, scheduler, timing):
     """Yield each network's result as it finishes (any order)."""
     if not todo:
         return
     if scheduler == "sync":
         for net in todo:
-            yield solve_network(net, point, starts, seed, max_iter)
+            yield solve_network(net, *args)
         return
     from distributed import Client, LocalCluster, as_completed  # heavy: only a distributed run needs it
 
@@ -113,7 +116,7 @@ def _results(todo, point, starts, seed, max_iter, scheduler, timing):
     client = Client(cluster if cluster is not None else scheduler)
     timing["cluster_startup_s"] = time.perf_counter() - t0
     try:
-        futures = [client.submit(solve_network, net, point, starts, seed, max_iter, pure=False) for net in todo]
+        futures = [client.submit(solve_network, net, *args, pure=False) for net in todo]
         for fut in as_completed(futures):
             yield fut.result()
             fut.release()

@@ -103,6 +103,8 @@ class NetworkResult:
     best_start: str = ""
     n_grad_evals: int = 0
     evaluator_errors: tuple = ()
+    explore_route: str = "fast"
+    polished: bool = False
 
     @property
     def reduces_to(self) -> str | None:
@@ -117,7 +119,7 @@ class NetworkResult:
         return self.n_L + self.n_C
 
     def key(self) -> tuple:
-        return result_key(self.name, self.point, self.starts, self.seed, self.max_iter)
+        return result_key(self.name, self.point, self.starts, self.seed, self.max_iter, self.explore_route)
 
     def to_dict(self) -> dict:
         out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "point"}
@@ -140,10 +142,11 @@ class NetworkResult:
         return cls(point=OperatingPoint.from_dict(d["operating_point"]), **known)
 
 
-def result_key(name: str, point: OperatingPoint, starts: int, seed: int, max_iter: int) -> tuple:
+def result_key(name: str, point: OperatingPoint, starts: int, seed: int, max_iter: int,
+               explore_route: str = "fast") -> tuple:
     """Identity of a network's result in the atlas store: the network, the operating point, the
-    number of Sobol starts, their seed and IPOPT's iteration limit."""
-    return (name, point.key(), int(starts), int(seed), int(max_iter))
+    number of Sobol starts, their seed, IPOPT's iteration limit and the route of the starts."""
+    return (name, point.key(), int(starts), int(seed), int(max_iter), str(explore_route))
 
 
 __all__ = ["NetworkResult", "Passivity", "Reduction", "result_key"]

@@ -12,6 +12,13 @@ Starts (log10 element values, in the problem's parameter order):
 Each start is one IPOPT solve in this process (the task is the unit of work on Dask), at most
 :data:`MAX_ITER` iterations; IPOPT's end point is re-evaluated by the numpy path
 (``problem.evaluate``), which alone decides J and feasibility.
+
+Routes. The starts explore with the CasADi route :data:`EXPLORE_ROUTE` (``"fast"``: the graph
+alone, accurate in the trusted band); the best start is then polished by one more IPOPT solve
+from its end point on the problem's accurate default route (``"hybrid"``: the graph inside the
+band, the refined numpy path with its sensitivities outside it), so the optimum reported is a
+point where IPOPT saw accurate values and derivatives. ``explore_route="hybrid"`` runs every
+start on the accurate route (about twice the time; the atlas notes compare the two).
 """
 from __future__ import annotations
 
@@ -28,6 +35,8 @@ from formulations.operating_point import OperatingPoint
 from formulations.passivity import check_netlist
 from formulations.problems import table2 as t2
 from formulations.problems.pareto import damper_paths
+from dataclasses import replace
+
 from solvers import get_solver
 from solvers.multistart import sobol_starts
 
@@ -37,6 +46,8 @@ from .reduce import reduce_optimum
 
 DEFAULT_STARTS = 16
 DEFAULT_SEED = 0
+#: the route of the exploring starts (the polish always runs on the problem's accurate default route)
+EXPLORE_ROUTE = "fast"
 #: IPOPT iteration limit per start. Converging solves take 30-180 iterations, most under 100; a
 #: start that runs longer is mostly wandering where the loop is unstable or in IPOPT's restoration
 #: phase on a network without a feasible design, at about 1.5 ms an iteration. On every 12th
@@ -108,7 +119,8 @@ def _rank(r) -> tuple:
 
 
 def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DEFAULT_STARTS,
-                  seed: int = DEFAULT_SEED, max_iter: int = MAX_ITER) -> NetworkResult:
+                  seed: int = DEFAULT_SEED, max_iter: int = MAX_ITER,
+                  explore_route: str = EXPLORE_ROUTE) -> NetworkResult:
     """Optimise, verify and reduce one network at ``point`` (one Dask task; runs in-process).
 
     Parameters
@@ -121,6 +133,9 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
         Number of scrambled Sobol starts and their seed; the kind-wise corners are added.
     max_iter
         IPOPT iteration limit per start.
+    explore_route
+        CasADi route of the starts (module docstring); the best one is polished on the accurate
+        default route unless the starts already ran on it.
 
     Returns
     -------
@@ -130,21 +145,32 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
     netlist = Netlist.parse(network.netlist)
     problem = SuspensionProblem(network.name, t2.table2_problem(netlist, point))
     table2 = problem.table2
+    explore = problem if explore_route == table2.route else \
+        SuspensionProblem(network.name, replace(table2, route=explore_route))
     ipopt = get_solver("ipopt")
     labelled = start_points(problem, starts, seed)
     labels, results, errors = [], [], []
-    for label, x in labelled:
+
+    def attempt(prob, label, x):
         try:
-            results.append(ipopt(problem, x0=x, budget=max_iter, seed=seed))
+            results.append(ipopt(prob, x0=x, budget=max_iter, seed=seed))
             labels.append(label)
         except np.linalg.LinAlgError as exc:
-            # an evaluator bug at IPOPT's end point (e.g. a singular Gram matrix in the deflation of
-            # conserved charges): kept with the start that reproduces it and listed in atlas.md
-            errors.append({"start": label, "x0": x.tolist(), "error": f"{type(exc).__name__}: {exc}"})
+            # an evaluator bug at IPOPT's end point: kept with the start that reproduces it and
+            # listed in atlas.md
+            errors.append({"start": label, "x0": list(map(float, x)), "error": f"{type(exc).__name__}: {exc}"})
+
+    for label, x in labelled:
+        attempt(explore, label, x)
     if not results:
         raise RuntimeError(f"{network.name}: the evaluator failed at every start: {errors}")
     outside = sum(not _trusted(table2, table2.values(r.x)) for r in results)
     i_best = min(range(len(results)), key=lambda i: _rank(results[i]))
+    polished = explore is not problem
+    if polished:
+        attempt(problem, f"{labels[i_best]}+polish", results[i_best].x)
+        if labels[-1].endswith("+polish") and _rank(results[-1]) <= _rank(results[i_best]):
+            i_best = len(results) - 1
     best = results[i_best]
     values = table2.values(best.x)
     rms = table2.rms(best.x)
@@ -167,10 +193,10 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
         point=point, starts=int(starts), corners=len(labelled) - int(starts), seed=int(seed),
         max_iter=int(max_iter), feasible=bool(best.feasible), J=J, violation=violation, values=values, rms=rms,
         at_bounds=at_bounds(values, point), in_trusted_band=_trusted(table2, values) if defined else None,
-        n_starts_outside_band=int(outside), n_reached=int(reached), n_solves=len(labelled), n_evals=int(n_evals),
+        n_starts_outside_band=int(outside), n_reached=int(reached), n_solves=len(labelled) + int(polished), n_evals=int(n_evals),
         wall_s=time.perf_counter() - t0, infeasible_reason=reason, reduction=reduction, passivity=passivity,
         best_start=labels[i_best], n_grad_evals=int(sum(r.n_grad_evals for r in results)),
-        evaluator_errors=tuple(errors))
+        evaluator_errors=tuple(errors), explore_route=explore_route, polished=polished)
 
-__all__ = ["AT_BOUND_DECADES", "DEFAULT_SEED", "DEFAULT_STARTS", "MAX_ITER", "at_bounds", "kindwise_corners",
+__all__ = ["AT_BOUND_DECADES", "DEFAULT_SEED", "DEFAULT_STARTS", "EXPLORE_ROUTE", "MAX_ITER", "at_bounds", "kindwise_corners",
            "solve_network", "start_points"]

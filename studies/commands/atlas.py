@@ -25,6 +25,10 @@ def register(sub):
                    help=f"seed of the Sobol starts (default {solve.DEFAULT_SEED})")
     p.add_argument("--max-iter", type=int_at_least(1), default=solve.MAX_ITER, metavar="N",
                    help=f"IPOPT iteration limit per start (default {solve.MAX_ITER})")
+    p.add_argument("--explore-route", choices=("fast", "hybrid"), default=solve.EXPLORE_ROUTE,
+                   help="CasADi route of the starts: fast (the graph alone; the best start is then polished on "
+                        "the accurate hybrid route) or hybrid (every start accurate, about twice the time); "
+                        f"default {solve.EXPLORE_ROUTE}")
     add_operating_point_args(p, box=True)
     p.add_argument("--scheduler", default=None, metavar="ADDR",
                    help="Dask scheduler tcp://HOST:PORT, or 'sync' for no Dask "
@@ -50,7 +54,7 @@ def run(args):
     enumerate_networks(args.max_reactive)
     result = engine.run_atlas(max_reactive=args.max_reactive, starts=args.starts, point=point,
                               scheduler=args.scheduler, out_dir=args.out, progress=not args.no_progress,
-                              seed=args.seed, max_iter=args.max_iter)
+                              seed=args.seed, max_iter=args.max_iter, explore_route=args.explore_route)
     c = result.counts()
     ranked = [r for r in result.ranked() if r.feasible]
     best = ranked[0] if ranked else None
