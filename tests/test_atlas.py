@@ -163,3 +163,15 @@ class _no_raise:
 
     def __exit__(self, *exc):
         return False
+
+
+def test_the_polished_optimum_is_where_every_start_on_the_accurate_route_ends():
+    """Fast exploration plus one accurate polish against every start on the accurate route: the
+    optima do not move (the full atlas compares all 720 networks; see the README)."""
+    net = next(n for n in enumerate_networks(2) if n.name == "R | C1 | C2")
+    fast = solve_network(net, POINT, starts=3)
+    accurate = solve_network(net, POINT, starts=3, explore_route="hybrid")
+    assert fast.polished and fast.explore_route == "fast" and fast.n_solves == accurate.n_solves + 1
+    assert not accurate.polished
+    assert fast.feasible and accurate.feasible
+    assert fast.J == pytest.approx(accurate.J, rel=1e-6)
