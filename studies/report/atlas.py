@@ -43,7 +43,7 @@ def atlas_section(section: dict | None) -> str:
     """Markdown of the atlas section from ``{"paper": atlas dict, "wide": atlas dict}``."""
     if not section:
         return ""
-    lines = ["# Topology atlas: every network of one resistor and up to four reactive elements", ""]
+    lines = ["# Topology atlas: every network of one resistor and a few reactive elements", ""]
     for box in BOXES:
         atlas = section.get(box)
         if not atlas:
