@@ -16,6 +16,7 @@ from studies.atlas import run_atlas, solve_network
 from studies.atlas.reduce import reduce_optimum
 from studies.atlas.solve import at_bounds, kindwise_corners
 from studies.cli import main
+from studies.report.atlas import atlas_conclusion, atlas_section
 
 #: K = 1 by hand: the resistor alone, and R with one inductor or capacitor in series or in parallel
 K1_NAMES = {"R", "R + C1", "R | C1", "R + L1", "R | L1"}
@@ -175,3 +176,17 @@ def test_the_polished_optimum_is_where_every_start_on_the_accurate_route_ends():
     assert not accurate.polished
     assert fast.feasible and accurate.feasible
     assert fast.J == pytest.approx(accurate.J, rel=1e-6)
+
+
+def test_the_report_section_states_what_the_atlas_found():
+    def atlas(best_J):
+        nets = [{"name": "R", "J": 0.9, "feasible": True, "reduces_to": "R", "paper_name": None},
+                {"name": "R | C1", "J": best_J, "feasible": True, "reduces_to": "R | C1", "paper_name": None},
+                {"name": "R + C1", "J": None, "feasible": False, "reduces_to": None, "paper_name": None}]
+        return {"operating_point": {"box": {"name": "paper"}}, "settings": {"max_reactive": 1}, "networks": nets,
+                "families": [{"size": 1}, {"size": 1}], "z0_star": {"J": 0.9}}
+
+    text = atlas_section({"paper": atlas(0.81)})
+    assert "2 of 3 networks have a feasible design" in text and "`R | C1` with J = 0.81000" in text
+    assert "gains 10.00% of DTL" in text and "1 networks beat Z0*" in text
+    assert "gains 1.00% over Z0*" in atlas_conclusion({"paper": atlas(0.891)})
