@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
 
+from formulations.atlas import AtlasNetwork
 from formulations.h2.lyapunov import RMS
 from formulations.operating_point import OperatingPoint
 
@@ -67,19 +68,14 @@ class NetworkResult:
 
     Examples
     --------
-    >>> r = NetworkResult("R", "a-b:R", 0, 0, True, True, None, OperatingPoint.at(), 16, 2, 0, 100, False, None,
+    >>> net = AtlasNetwork("R", "a-b:R", 0, 0, True, True, None)
+    >>> r = NetworkResult(net, OperatingPoint.at(), 16, 2, 0, 100, False, None,
     ...                   0.5, {"R": 1.0}, None, {}, None, 0, 0, 0, 0, 0.0, None, None, None)
     >>> NetworkResult.from_dict(r.to_dict()) == r
     True
     """
 
-    name: str
-    netlist: str
-    n_L: int
-    n_C: int
-    series_parallel: bool
-    irreducible: bool
-    paper_name: str | None
+    network: AtlasNetwork
     point: OperatingPoint
     starts: int
     corners: int
@@ -106,6 +102,15 @@ class NetworkResult:
     explore_route: str = "fast"
     polished: bool = False
 
+    # the network's own fields, read through (they are stored once, in ``network``)
+    name = property(lambda self: self.network.name)
+    netlist = property(lambda self: self.network.netlist)
+    n_L = property(lambda self: self.network.n_L)
+    n_C = property(lambda self: self.network.n_C)
+    series_parallel = property(lambda self: self.network.series_parallel)
+    irreducible = property(lambda self: self.network.irreducible)
+    paper_name = property(lambda self: self.network.paper_name)
+
     @property
     def reduces_to(self) -> str | None:
         return None if self.reduction is None else self.reduction.name
@@ -122,7 +127,8 @@ class NetworkResult:
         return result_key(self.name, self.point, self.starts, self.seed, self.max_iter, self.explore_route)
 
     def to_dict(self) -> dict:
-        out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "point"}
+        out = {**self.network.to_dict(),
+               **{f.name: getattr(self, f.name) for f in fields(self) if f.name not in ("point", "network")}}
         out["rms"] = None if self.rms is None else self.rms.to_dict()
         out["reduction"] = None if self.reduction is None else self.reduction.to_dict()
         out["passivity"] = None if self.passivity is None else self.passivity.to_dict()
@@ -133,13 +139,14 @@ class NetworkResult:
 
     @classmethod
     def from_dict(cls, d: dict) -> "NetworkResult":
-        names = {f.name for f in fields(cls)} - {"point"}
+        names = {f.name for f in fields(cls)} - {"point", "network"}
         known = {k: d[k] for k in names if k in d}
+        network = AtlasNetwork(**{f.name: d[f.name] for f in fields(AtlasNetwork)})
         known["rms"] = None if d.get("rms") is None else RMS.from_dict(d["rms"])
         known["reduction"] = None if d.get("reduction") is None else Reduction.from_dict(d["reduction"])
         known["passivity"] = None if d.get("passivity") is None else Passivity.from_dict(d["passivity"])
         known["evaluator_errors"] = tuple(d.get("evaluator_errors") or ())
-        return cls(point=OperatingPoint.from_dict(d["operating_point"]), **known)
+        return cls(network=network, point=OperatingPoint.from_dict(d["operating_point"]), **known)
 
 
 def result_key(name: str, point: OperatingPoint, starts: int, seed: int, max_iter: int,

@@ -188,9 +188,7 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
     passivity = Passivity(verdict.positive_real, verdict.agree, verdict.reason_code.value, verdict.reason)
     reason = None if best.feasible or damper_paths(netlist) else NO_DAMPING_PATH
     return NetworkResult(
-        name=network.name, netlist=network.netlist, n_L=network.n_L, n_C=network.n_C,
-        series_parallel=network.series_parallel, irreducible=network.irreducible, paper_name=network.paper_name,
-        point=point, starts=int(starts), corners=len(labelled) - int(starts), seed=int(seed),
+        network=network, point=point, starts=int(starts), corners=len(labelled) - int(starts), seed=int(seed),
         max_iter=int(max_iter), feasible=bool(best.feasible), J=J, violation=violation, values=values, rms=rms,
         at_bounds=at_bounds(values, point), in_trusted_band=_trusted(table2, values) if defined else None,
         n_starts_outside_band=int(outside), n_reached=int(reached), n_solves=len(labelled) + int(polished), n_evals=int(n_evals),
