@@ -77,6 +77,21 @@ class ElementBox:
             raise InputError(f"no bound for element {element!r}: names start with R, L, C (or are c)") from None
         return float(lo), float(hi)
 
+    def at_bounds(self, values: dict, decades: float = 1e-3) -> dict[str, str]:
+        """{element: "lower" | "upper"} for the values within ``decades`` (log10) of a bound.
+
+        >>> ElementBox.named("paper").at_bounds({"R": 1e3, "C1": 1e-3, "L1": 1e-9})
+        {'R': 'upper', 'L1': 'lower'}
+        """
+        out = {}
+        for name, v in values.items():
+            lo, hi = self.bounds(name)
+            if math.log10(v / lo) <= decades:
+                out[name] = "lower"
+            elif math.log10(hi / v) <= decades:
+                out[name] = "upper"
+        return out
+
     def to_dict(self) -> dict:
         return {"name": self.name, "inductance_H": list(self.inductance_H),
                 "capacitance_F": list(self.capacitance_F), "resistance_ohm": list(self.resistance_ohm),

@@ -44,14 +44,7 @@ def best_per_network(records: list[RunRecord], networks=tuple(PRESETS)) -> dict[
 
 def bound_flags(values: dict, box: ElementBox) -> dict:
     """{name: "lower" | "upper"} for the elements that sit on a bound of ``box``."""
-    flags = {}
-    for k, v in values.items():
-        lo, hi = box.bounds(k)
-        if abs(math.log10(v) - math.log10(lo)) < BOUND_DECADES:
-            flags[k] = "lower"
-        elif abs(math.log10(v) - math.log10(hi)) < BOUND_DECADES:
-            flags[k] = "upper"
-    return flags
+    return box.at_bounds(values, BOUND_DECADES)
 
 
 def paper_values_in_model(network: str, point: OperatingPoint | None = None) -> PaperEvaluation:

@@ -92,14 +92,7 @@ def at_bounds(values: dict, point: OperatingPoint, decades: float = AT_BOUND_DEC
     >>> at_bounds({"R": 1e3, "C1": 1e-3}, OperatingPoint.at())
     {'R': 'upper'}
     """
-    out = {}
-    for name, v in values.items():
-        lo, hi = point.box.bounds(name)
-        if math.log10(v) - math.log10(lo) <= decades:
-            out[name] = "lower"
-        elif math.log10(hi) - math.log10(v) <= decades:
-            out[name] = "upper"
-    return out
+    return point.box.at_bounds(values, decades)
 
 
 def _trusted(table2: t2.Table2, values: dict) -> bool:
