@@ -131,15 +131,17 @@ class OperatingPoint:
 
     @classmethod
     def at(cls, speed_m_s=None, noise_intensity=None, baseline_damping_Ns_per_m=None, box=None,
-           motor_constant=None, vehicle: Vehicle | None = None) -> "OperatingPoint":
+           motor_constant=None, vehicle: Vehicle | None = None, coil=None) -> "OperatingPoint":
         """The operating point with every ``None`` taken from :mod:`formulations.defaults`.
 
         ``box`` is an :class:`ElementBox` or a box name (``"paper"``, ``"wide"``);
-        ``motor_constant`` (k_t k_e) overrides the vehicle's.
+        ``motor_constant`` (k_t k_e) overrides the vehicle's, ``coil`` = ``(R_m ohm, L_m H)`` its coil.
         """
         vehicle = vehicle if vehicle is not None else Vehicle()
         if motor_constant is not None:
             vehicle = vehicle.with_motor_constant(_positive("motor constant", motor_constant))
+        if coil is not None:
+            vehicle = vehicle.with_coil(*coil)
         road = Road(speed_m_s=float(DEFAULT_SPEED_M_S if speed_m_s is None else speed_m_s),
                     noise_intensity=float(DEFAULT_NOISE_INTENSITY if noise_intensity is None else noise_intensity))
         if box is None or isinstance(box, str):
@@ -160,13 +162,20 @@ class OperatingPoint:
         """k_t k_e in N/A * V s/m."""
         return self.vehicle.motor_constant
 
+    @property
+    def coil(self) -> tuple[float, float]:
+        """(R_m in ohm, L_m in H) of the motor coil; (0, 0) is the paper's ideal motor."""
+        return self.vehicle.coil_resistance_ohm, self.vehicle.coil_inductance_H
+
     def replace(self, **changes) -> "OperatingPoint":
         """A copy with ``speed_m_s``, ``noise_intensity``, ``baseline_damping_Ns_per_m``, ``box``,
-        ``motor_constant``, ``vehicle`` or ``road`` changed."""
+        ``motor_constant``, ``coil`` (R_m, L_m), ``vehicle`` or ``road`` changed."""
         road_changes = {k: float(changes.pop(k)) for k in ("speed_m_s", "noise_intensity") if k in changes}
         vehicle = changes.pop("vehicle", self.vehicle)
         if "motor_constant" in changes:
             vehicle = vehicle.with_motor_constant(_positive("motor constant", changes.pop("motor_constant")))
+        if "coil" in changes:
+            vehicle = vehicle.with_coil(*changes.pop("coil"))
         road = replace(changes.pop("road", self.road), **road_changes)
         if isinstance(changes.get("box"), str):
             changes["box"] = ElementBox.named(changes["box"])
@@ -176,7 +185,8 @@ class OperatingPoint:
         """The fields a result records (JSON-able)."""
         return {"speed_m_s": self.speed_m_s, "noise_intensity": self.noise_intensity,
                 "baseline_damping_Ns_per_m": self.baseline_damping_Ns_per_m,
-                "motor_constant": self.motor_constant, "box": self.box.to_dict(),
+                "motor_constant": self.motor_constant, "coil_resistance_ohm": self.coil[0],
+                "coil_inductance_H": self.coil[1], "box": self.box.to_dict(),
                 "vehicle": dict(self.vehicle.__dict__), "road": dict(self.road.__dict__)}
 
     @classmethod

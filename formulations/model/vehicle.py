@@ -1,6 +1,7 @@
 """Quarter-car parameters of the HMDV, Table 1 of the paper."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 from formulations.errors import InputError
@@ -28,6 +29,11 @@ class Vehicle:
         and rotor (Eq. 4 linearised about the centred rotor). It acts as a
         *negative* stiffness, reducing k_m to k_m - k_z. The paper gives no value,
         so the default is 0 (F_z ignored).
+    coil_resistance_ohm, coil_inductance_H : float
+        Resistance R_m and inductance L_m of the motor coil, in series with the external
+        network: the motor sees the electrical admittance 1/(R_m + s L_m + 1/Y). Default 0,
+        the paper's ideal motor. They act on networks connected to the motor only, never on
+        the conventional mechanical damper Z0.
 
     Examples
     --------
@@ -45,6 +51,8 @@ class Vehicle:
     thrust_N_per_A: float = 0.99
     emf_V_s_per_m: float = 0.99
     magnetic_stiffness_N_per_m: float = 0.0
+    coil_resistance_ohm: float = 0.0
+    coil_inductance_H: float = 0.0
 
     def __post_init__(self):
         for name in ("sprung_mass_kg", "stator_mass_kg", "rotor_tyre_mass_kg", "spring_N_per_m",
@@ -54,6 +62,10 @@ class Vehicle:
                 raise InputError(f"{name} must be positive, got {value!r}")
         if not 0 <= self.magnetic_stiffness_N_per_m < self.motor_stiffness_N_per_m:
             raise InputError("magnetic_stiffness_N_per_m must lie in [0, motor_stiffness_N_per_m)")
+        for name in ("coil_resistance_ohm", "coil_inductance_H"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise InputError(f"{name} must be finite and >= 0, got {value!r}")
 
     @property
     def motor_constant(self) -> float:
@@ -64,6 +76,15 @@ class Vehicle:
     def stator_rotor_stiffness_N_per_m(self) -> float:
         """Net stiffness between stator and rotor, k_m - k_z."""
         return self.motor_stiffness_N_per_m - self.magnetic_stiffness_N_per_m
+
+    @property
+    def has_coil(self) -> bool:
+        """True unless the motor is the paper's ideal one (R_m = L_m = 0)."""
+        return self.coil_resistance_ohm > 0 or self.coil_inductance_H > 0
+
+    def with_coil(self, resistance_ohm: float = 0.0, inductance_H: float = 0.0) -> "Vehicle":
+        """Same vehicle with the coil R_m (ohm) and L_m (H)."""
+        return replace(self, coil_resistance_ohm=float(resistance_ohm), coil_inductance_H=float(inductance_H))
 
     def with_motor_constant(self, motor_constant: float) -> "Vehicle":
         """Same vehicle with k_t = k_e = sqrt(motor_constant)."""
