@@ -1,1 +1,70 @@
-"""Studies: compositions of :mod:`formulations` and :mod:`solvers` into tables, figures and reports."""
+"""Studies: compositions of :mod:`formulations` and :mod:`solvers` into tables, figures and reports.
+
+The public API is the names of ``__all__``, loaded on first use (``import studies`` imports
+nothing heavy; the ``hmdv`` tool starts fast):
+
+* one optimisation: :func:`optimize` (any solver by name) -> :class:`RunRecord`; the problems
+  behind the solver interface, to call a solver yourself: :class:`SuspensionProblem` (the Table 2
+  problem of :func:`formulations.table2_problem`) and :class:`ScalarisedProblem` (a scalarised
+  :func:`formulations.pareto_problem`, e.g. ``.epsilon(eps_BA)``);
+* Pareto fronts: :func:`run_fronts` -> :class:`FrontSet`, and :func:`plot_fronts` to draw them;
+* the topology atlas on Dask: :func:`run_atlas` -> :class:`AtlasResult`.
+
+Every result is a frozen dataclass with ``to_dict()``. Bad input raises the project's own
+errors: :class:`formulations.InputError` (and its :class:`~formulations.NetlistError`), and
+:class:`solvers.SolverInputError` for solvers and their options.
+
+Examples
+--------
+>>> import formulations, solvers, studies
+>>> problem = studies.SuspensionProblem("Z7", formulations.table2_problem("Z7"))
+>>> result = solvers.get_solver("ipopt")(problem)
+>>> result.feasible, result.f < 1
+(True, True)
+"""
+from __future__ import annotations
+
+from importlib import import_module
+from typing import TYPE_CHECKING
+
+#: public name -> module that defines it (imported on first access, PEP 562)
+_EXPORTS = {
+    "optimize": "studies.api",
+    "RunRecord": "studies.records",
+    "SuspensionProblem": "studies.problems",
+    "ScalarisedProblem": "studies.pareto.adapter",
+    "run_fronts": "studies.pareto.run",
+    "FrontSet": "studies.pareto.results",
+    "plot_fronts": "studies.api",
+    "run_atlas": "studies.atlas.engine",
+    "AtlasResult": "studies.atlas.result",
+    # issue 11 (the bound), for the lead to add once studies/bound exists, e.g.
+    # "run_bound": "studies.bound", "BoundResult": "studies.bound",
+}
+
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name: str):
+    try:
+        module = _EXPORTS[name]
+    except KeyError:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+    value = getattr(import_module(module), name)
+    globals()[name] = value     # later lookups skip this function
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
+
+
+if TYPE_CHECKING:   # for type checkers and IDEs; at run time the names load lazily
+    from studies.api import optimize, plot_fronts
+    from studies.atlas.engine import run_atlas
+    from studies.atlas.result import AtlasResult
+    from studies.pareto.adapter import ScalarisedProblem
+    from studies.pareto.results import FrontSet
+    from studies.pareto.run import run_fronts
+    from studies.problems import SuspensionProblem
+    from studies.records import RunRecord
