@@ -107,7 +107,19 @@ class ElementBox:
 class OperatingPoint:
     """Vehicle, road (speed, noise intensity), baseline damper and element box.
 
-    Frozen and hashable: it is a cache key and the identity of a stored run.
+    Frozen and hashable: it is a cache key and the identity of a stored run. Build one with
+    :meth:`at` (every ``None`` a default) and change it with :meth:`replace`.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Quarter car and motor of Table 1.
+    road : Road
+        Speed and noise intensity of the road of Eq. (14).
+    baseline_damping_Ns_per_m : float
+        Damper c_pas of the conventional suspension Z0, the baseline of every ratio.
+    box : ElementBox
+        Bounds of the element values searched (default the paper's).
 
     Examples
     --------

@@ -52,6 +52,14 @@ class Evaluation:
         Constraint values; feasible iff all ``g <= 0``.
     ok : bool
         False when the model is undefined at ``x``.
+
+    Examples
+    --------
+    >>> ev = Evaluation(2.0, np.array([0.5, -1.0]))
+    >>> ev.feasible, ev.violation
+    (False, 0.5)
+    >>> Evaluation.undefined(2).violation
+    inf
     """
 
     f: float
@@ -81,7 +89,15 @@ class Evaluation:
 
 
 class EvalCounter:
-    """Counts of function (f and g together) and gradient evaluations."""
+    """Counts of function (f and g together) and gradient evaluations.
+
+    Examples
+    --------
+    >>> c = EvalCounter()
+    >>> c.record(n_evals=5, n_grad_evals=2)
+    >>> c.snapshot()
+    (5, 2)
+    """
 
     def __init__(self) -> None:
         self.n_evals = 0
@@ -106,7 +122,24 @@ class EvalCounter:
 
 @runtime_checkable
 class Problem(Protocol):
-    """What a solver may rely on. :class:`BaseProblem` implements it."""
+    """What a solver may rely on. :class:`BaseProblem` implements it.
+
+    Attributes
+    ----------
+    name : str
+    dim : int
+        Number of variables.
+    lower, upper : numpy.ndarray
+        Box bounds.
+    n_constraints : int
+        Number of constraints ``g <= 0``.
+    counter : EvalCounter
+
+    Examples
+    --------
+    >>> isinstance(FunctionProblem(lambda x: float(x[0] ** 2), [-1.0], [1.0]), Problem)
+    True
+    """
 
     name: str
     dim: int
@@ -131,6 +164,24 @@ class BaseProblem(ABC):
 
     ``self.transient`` is a dict for process-local objects (CasADi expressions,
     compiled solvers); it is emptied on pickling.
+
+    Parameters
+    ----------
+    name : str
+        Shown in results.
+    lower, upper : array_like
+        Box bounds, ``lower < upper`` elementwise.
+    n_constraints : int, default 0
+        Number of constraints ``g <= 0``.
+
+    Examples
+    --------
+    >>> class Shifted(BaseProblem):
+    ...     def _evaluate(self, x):
+    ...         return Evaluation(float(x[0] - 1.0), np.array([-x[0]]))
+    >>> p = Shifted("shifted", [0.0], [2.0], n_constraints=1)
+    >>> p.evaluate([0.5]).f, p.counter.n_evals
+    (-0.5, 1)
     """
 
     def __init__(self, name: str, lower, upper, n_constraints: int = 0) -> None:
@@ -237,6 +288,13 @@ class FunctionProblem(BaseProblem):
     Notes
     -----
     For Dask, the callables must be picklable (module-level functions).
+
+    Examples
+    --------
+    >>> p = FunctionProblem(lambda x: float(x @ x), [-1.0, -1.0], [1.0, 1.0],
+    ...                     constraints=lambda x: [0.5 - x[0]], n_constraints=1)
+    >>> p.evaluate([0.5, 0.0]).feasible, p.evaluate([0.0, 0.0]).feasible
+    (True, False)
     """
 
     def __init__(self, fun: Callable, lower, upper, constraints: Callable | None = None,
@@ -272,6 +330,22 @@ def solver_cache(problem) -> dict:
 
     Uses ``problem.transient`` when present (:class:`BaseProblem`), else a
     weak-keyed side table; returns a throw-away dict if neither works.
+
+    Parameters
+    ----------
+    problem : Problem
+        The problem the cached objects belong to.
+
+    Returns
+    -------
+    dict
+
+    Examples
+    --------
+    >>> p = FunctionProblem(lambda x: 0.0, [0.0], [1.0])
+    >>> solver_cache(p)["compiled"] = "something costly"
+    >>> solver_cache(p) is p.transient
+    True
     """
     cache = getattr(problem, "transient", None)
     if isinstance(cache, dict):

@@ -60,6 +60,13 @@ class Result:
     seed : int
     info : dict
         Extra solver-specific data (timings, raw statistics).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> r = Result(x=np.array([1.0]), f=0.5, g=np.array([np.inf]), feasible=False, n_evals=3, solver="pattern")
+    >>> r.to_dict()["g"], Result.from_dict(r.to_dict()).g.tolist()
+    ([None], [inf])
     """
 
     x: np.ndarray

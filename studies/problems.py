@@ -12,6 +12,24 @@ class SuspensionProblem(BaseProblem):
     ``spec`` swaps in another objective over the same RMS values (e.g. an epsilon-constrained
     Pareto point): anything with ``constraint_names``, ``objective_and_constraints(rms)`` and
     ``casadi_nlp()``; by default the Table 2 problem itself.
+
+    Parameters
+    ----------
+    label : str
+        Network name in results (preset name or netlist text).
+    table2 : Table2
+        The problem data (:func:`formulations.table2_problem`).
+    spec : optional
+        Another objective and constraints over the same RMS values; default ``table2``.
+    name : str, optional
+        Problem name; default ``"table2:" + label``.
+
+    Examples
+    --------
+    >>> from formulations import table2_problem
+    >>> p = SuspensionProblem("Z7", table2_problem("Z7"))
+    >>> p.dim, p.n_constraints, p.evaluate(p.lower).feasible
+    (5, 3, False)
     """
 
     def __init__(self, label: str, table2: t2.Table2, spec=None, name: str | None = None):

@@ -20,10 +20,47 @@ class RunRecord:
     ``violation`` is the largest constraint excess (``None`` where undefined). ``extra`` keeps
     keys a caller added to the JSON record, so that a round trip loses nothing.
 
+    Attributes
+    ----------
+    network : str
+        Preset name or netlist text as asked for (``"Z0"`` the damper).
+    netlist : str or None
+        The netlist text (``None`` for the damper).
+    solver : str
+    seed : int
+    budget : int or None
+    point : OperatingPoint
+        Where it was solved.
+    values : dict or None
+        Element values (SI) at the returned point.
+    rms : RMS or None
+        RMS there (``None`` where the loop is not stable).
+    baseline_rms : RMS
+        RMS of the conventional suspension Z0 at ``point``.
+    J : float or None
+        DTL / DTL_pas at the returned point.
+    g : tuple of float or None
+        Constraints BA, SWS, DTL ratios minus 1 (feasible: all <= 0).
+    feasible : bool
+    violation : float or None
+        Sum of the positive constraint parts.
+    n_evals, n_grad_evals : int
+        Evaluations and gradient evaluations spent.
+    wall_s : float
+    status : str
+        The solver's stop reason.
+    history : tuple
+        ``(n_evals, best feasible J)`` as the solver improved.
+    options : dict
+        Solver options used.
+    extra : dict
+        Keys a caller added to the JSON record.
+
     Examples
     --------
-    >>> rec = RunRecord("Z7", None, "ipopt", 0, None, OperatingPoint.at(), {"R": 1.0}, None, {}, None,
-    ...                 None, False, None, 3)
+    >>> from formulations.h2.lyapunov import RMS
+    >>> rec = RunRecord("a-b:R", "a-b:R", "ipopt", 0, None, OperatingPoint.at(), {"R": 1.0}, None,
+    ...                 RMS(1.3, 0.015, 1140.0), None, None, False, None, 3)
     >>> RunRecord.from_dict(rec.to_dict()) == rec
     True
     """

@@ -29,6 +29,11 @@ class RMS(Mapping):
     Also a read-only mapping over :data:`~formulations.model.quartercar.OUTPUTS`, so that code
     looping over the three outputs reads ``rms[k]``; it equals any mapping with the same items.
 
+    Parameters
+    ----------
+    BA, SWS, DTL : float
+        RMS body acceleration (m/s^2), suspension working space (m), dynamic tyre load (N).
+
     Examples
     --------
     >>> r = RMS(1.0, 0.01, 1000.0)

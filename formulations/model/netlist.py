@@ -21,7 +21,15 @@ _EDGE = re.compile(r"^([A-Za-z_]\w*)-([A-Za-z_]\w*):([RLC]\w*)$")
 
 
 class NetlistError(InputError):
-    """A netlist or an element value that cannot describe a passive network."""
+    """A netlist or an element value that cannot describe a passive network.
+
+    Examples
+    --------
+    >>> Netlist.parse("a-b:R").check_values({})
+    Traceback (most recent call last):
+    ...
+    formulations.model.netlist.NetlistError: missing value for element R
+    """
 
 
 @dataclass(frozen=True)
@@ -39,10 +47,16 @@ class Element:
 class Netlist:
     """A parsed two-terminal network between terminals ``a`` and ``b``.
 
+    Parameters
+    ----------
+    elements : tuple of Element
+        The edges; build it with :meth:`parse` from a text such as ``"a-c:C1 c-b:R"`` (edges
+        ``node-node:NAME``, NAME starting with L, C or R).
+
     Examples
     --------
     >>> net = Netlist.parse("a-b:R")
-    >>> complex(net.admittance({"R": 4.0}, 1j)).real
+    >>> float(net.admittance({"R": 4.0}, 1j)[0].real)
     0.25
     """
 

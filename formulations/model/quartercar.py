@@ -48,6 +48,12 @@ def _node(name: str) -> str:
 class QuarterCar:
     """Closed-loop topology for one suspension: a netlist, or ``None`` for the damper Z0.
 
+    Parameters
+    ----------
+    network : Netlist or None
+        The external network across the motor, or ``None`` for the conventional damper
+        (see :func:`formulations.suspension` to build one from a preset name or text).
+
     Examples
     --------
     >>> QuarterCar(None).parameter_names

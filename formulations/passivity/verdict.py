@@ -54,6 +54,14 @@ class Verdict:
         The cancelled Y.
     network : str or None
         The netlist text, for a verdict on a netlist.
+
+    Examples
+    --------
+    >>> v = check_coefficients([1, 0], [1, 1])      # Y = s / (s + 1): a spring in series with a damper
+    >>> v.positive_real, v.strictly, v.reason_code.value
+    (True, False, 'positive_real_not_strictly')
+    >>> sorted(v.to_dict())[:3]
+    ['admittance', 'agree', 'margin']
     """
 
     kyp: KypResult
@@ -171,6 +179,30 @@ def check_coefficients(num, den) -> Verdict:
     """Verdict for Y = num/den, coefficients from the highest power down (numbers or numeric text).
 
     The sweep evaluates the coefficients as given, before any cancellation.
+
+    Parameters
+    ----------
+    num, den : sequence of float or str
+        Numerator and denominator coefficients, highest power first; text is read exactly
+        (``"1.2e-3"`` is 12/10000).
+
+    Returns
+    -------
+    Verdict
+        ``positive_real`` is True only if the KYP LMI, the exact algebraic test and the
+        frequency sweep all say yes.
+
+    Raises
+    ------
+    InputError
+        For a coefficient that is not a number, or an all-zero numerator or denominator.
+
+    Examples
+    --------
+    >>> check_coefficients([1, 1], [1, 2]).positive_real         # (s + 1) / (s + 2)
+    True
+    >>> check_coefficients([1, -1], [1, 2]).positive_real        # (s - 1) / (s + 2): Re Y(0) < 0
+    False
     """
     y = Admittance.from_coefficients(num, den)
     return check_admittance(y, PolynomialEvaluator(poly(num), poly(den), y.frequency_scale))
@@ -180,6 +212,29 @@ def check_netlist(netlist: Netlist | str, values: dict) -> Verdict:
     """Verdict for a netlist (or a preset name, or netlist text) at SI element values.
 
     The sweep uses the numeric nodal analysis; ``network`` of the verdict is the netlist text.
+
+    Parameters
+    ----------
+    netlist : Netlist or str
+        A netlist, its text, or a preset name ``"Z1"``..``"Z9"``.
+    values : dict
+        Every element's value in SI (H, F, ohm).
+
+    Returns
+    -------
+    Verdict
+
+    Raises
+    ------
+    NetlistError
+        (an :class:`InputError`) for a bad network or a missing, unknown or non-positive value.
+
+    Examples
+    --------
+    Any network of positive R, L and C is positive real:
+
+    >>> check_netlist("a-b:R a-b:C1", {"R": 2.0, "C1": 0.1}).positive_real
+    True
     """
     netlist = resolve(netlist) if isinstance(netlist, str) else netlist
     values = netlist.check_values(values)

@@ -49,6 +49,16 @@ OBJECTIVES = ("BA", "DTL")
 class ParetoProblem:
     """``min (BA, DTL)`` normalised by Z0, s.t. SWS <= SWS_pas, over the Table 2 box.
 
+    :meth:`epsilon` and :meth:`anchor` scalarise it (behind a solver:
+    :class:`studies.ScalarisedProblem`).
+
+    Parameters
+    ----------
+    table2 : Table2
+        The suspension, operating point and box (shared with the Table 2 problem).
+    label : str, optional
+        Name of the network in results.
+
     Examples
     --------
     >>> p = pareto_problem("Z7")
@@ -173,6 +183,28 @@ def pareto_problem(network, point: OperatingPoint | None = None) -> ParetoProble
     """The problem for a preset name, a netlist (or its text), or ``None`` (the damper c of Z0).
 
     The damper's range is the ``damping_Ns_per_m`` bound of the operating point's box.
+
+    Parameters
+    ----------
+    network : str, Netlist or None
+        A preset name, a netlist or its text, or ``None`` for the damper.
+    point : OperatingPoint, optional
+        Default ``OperatingPoint()``.
+
+    Returns
+    -------
+    ParetoProblem
+
+    Raises
+    ------
+    NetlistError
+        (an :class:`InputError`) for an unknown preset name or a malformed netlist.
+
+    Examples
+    --------
+    >>> p = pareto_problem("Z7")
+    >>> p.label, p.epsilon(1.0).constraint_names
+    ('Z7', ('BA<=eps', 'SWS'))
     """
     label = "Z0" if network is None else (network.text() if isinstance(network, Netlist) else network)
     return ParetoProblem(table2_problem(network, point), label)

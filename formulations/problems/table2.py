@@ -33,6 +33,15 @@ CONSTRAINTS = ("BA", "SWS", "DTL")
 class Table2:
     """Problem data; everything a solver-facing adapter needs, nothing solver-specific.
 
+    Parameters
+    ----------
+    model : QuarterCar
+        The suspension.
+    point : OperatingPoint, optional
+        Vehicle, road, baseline damper and element box; default ``OperatingPoint()``.
+    route : str, default "hybrid"
+        How :meth:`casadi_nlp` computes RMS values and derivatives (see :attr:`route`).
+
     Examples
     --------
     >>> p = Table2(QuarterCar(Netlist.parse("a-b:R")))
@@ -114,6 +123,23 @@ class Table2:
 
 def table2_problem(network: "str | Netlist | None", point: OperatingPoint | None = None) -> Table2:
     """The Table 2 problem of a preset name, a netlist (or its text), or ``None`` for the damper c of Z0.
+
+    Parameters
+    ----------
+    network : str, Netlist or None
+        A preset name ``"Z1"``..``"Z9"``, a netlist or its text, or ``None`` (the damper c).
+    point : OperatingPoint, optional
+        Default ``OperatingPoint()``, the defaults of :mod:`formulations.defaults`.
+
+    Returns
+    -------
+    Table2
+        Put it behind the solvers' interface with :class:`studies.SuspensionProblem`.
+
+    Raises
+    ------
+    NetlistError
+        (an :class:`InputError`) for an unknown preset name or a malformed netlist.
 
     Examples
     --------

@@ -44,26 +44,45 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
 
     Parameters
     ----------
-    max_reactive
+    max_reactive : int, default 4
         0..4 (:func:`formulations.atlas.enumerate_networks`).
-    starts, seed, max_iter
-        Sobol starts per network (the kind-wise corners are added), their seed, and IPOPT's
-        iteration limit per start.
-    explore_route
+    starts : int
+        Sobol starts per network (the kind-wise corners are added).
+    point : OperatingPoint, optional
+        Operating point (default :meth:`OperatingPoint.at`).
+    scheduler : str, optional
+        ``None`` (a local cluster), ``"tcp://HOST:PORT"`` or ``"sync"`` (module docstring).
+    out_dir : str or pathlib.Path, default "results/atlas"
+        Checkpoint ``atlas.jsonl`` (a rerun resumes from it) and, with ``write``, ``atlas.md``,
+        ``.csv``, ``.json``, ``.png``.
+    progress : bool, default True
+        tqdm bar on stderr.
+    seed, max_iter : int
+        Seed of the starts, and IPOPT's iteration limit per start.
+    write : bool, default True
+        Write the report files besides the checkpoint.
+    explore_route : str
         CasADi route of the starts; the best start is polished on the accurate route
         (:mod:`studies.atlas.solve`).
-    point
-        Operating point (default :meth:`OperatingPoint.at`).
-    scheduler
-        ``None`` (a local cluster), ``"tcp://HOST:PORT"`` or ``"sync"`` (module docstring).
-    out_dir
-        Checkpoint ``atlas.jsonl`` and, with ``write``, ``atlas.md``, ``.csv``, ``.json``, ``.png``.
-    progress
-        tqdm bar on stderr.
 
     Returns
     -------
     AtlasResult
+
+    Raises
+    ------
+    InputError
+        For ``max_reactive`` outside 0..4.
+
+    Examples
+    --------
+    The five networks of one resistor and at most one reactive element, in this process:
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     res = run_atlas(max_reactive=1, starts=2, scheduler="sync", out_dir=d, progress=False, write=False)
+    >>> len(res.networks), res.ranked()[0].name
+    (5, 'R | C1')
     """
     t0 = time.perf_counter()
     point = point if point is not None else OperatingPoint.at()

@@ -20,6 +20,31 @@ class AtlasResult:
 
     ``n_solved`` networks were solved in this run, ``n_resumed`` read back from the checkpoint;
     ``wall_s`` is this run's wall time, Dask start-up included (``cluster_startup_s``).
+
+    Attributes
+    ----------
+    point : OperatingPoint
+    networks : tuple of NetworkResult
+        Each network's optimum (``name``, ``feasible``, ``J``, ``values``, ``rms``,
+        ``passivity``, ``reduction``), in enumeration order; :meth:`ranked` sorts them.
+    families : tuple of Family
+        Networks that reach the same reduced optimum.
+    z0_star : RetunedDamper
+        The best damper alone (the line to beat).
+    settings : dict
+        Starts, seed, iteration limit, corners, route.
+    n_solved, n_resumed : int
+    wall_s, cluster_startup_s : float
+    scheduler : str
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from studies.atlas import run_atlas
+    >>> with tempfile.TemporaryDirectory() as d:      # the resistor alone: Z0* itself
+    ...     res = run_atlas(max_reactive=0, starts=1, scheduler="sync", out_dir=d, progress=False, write=False)
+    >>> [r.name for r in res.ranked()], abs(res.networks[0].J - res.z0_star.J) < 1e-6
+    (['R'], True)
     """
 
     point: OperatingPoint

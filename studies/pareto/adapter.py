@@ -12,7 +12,26 @@ from .settings import IPOPT_OPTIONS
 
 
 class ScalarisedProblem(SuspensionProblem):
-    """A :class:`formulations.problems.pareto.Scalarised` problem behind the solvers' interface."""
+    """A :class:`formulations.problems.pareto.Scalarised` problem behind the solvers' interface.
+
+    Parameters
+    ----------
+    label : str
+        Network name in results.
+    scalarised : Scalarised
+        From :meth:`ParetoProblem.epsilon` (``min DTL`` s.t. BA <= eps, SWS <= SWS_pas) or
+        :meth:`ParetoProblem.anchor` (one objective s.t. SWS <= SWS_pas).
+
+    Examples
+    --------
+    >>> from formulations import pareto_problem
+    >>> from solvers import get_solver
+    >>> pp = pareto_problem("Z7")
+    >>> eps = 0.99 * pp.baseline()["BA"]                  # 1% better comfort than Z0
+    >>> res = get_solver("ipopt")(ScalarisedProblem("Z7", pp.epsilon(eps)))
+    >>> res.feasible, pp.rms(res.x)["BA"] <= eps * (1 + 1e-9), res.f < 1    # and a lower tyre load
+    (True, True, True)
+    """
 
     def __init__(self, label: str, scalarised):
         super().__init__(label, scalarised.problem.table2, scalarised, f"pareto:{label}:{scalarised.tag}")

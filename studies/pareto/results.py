@@ -210,7 +210,27 @@ class Front:
 
 @dataclass(frozen=True)
 class FrontSet:
-    """The fronts of one run (``"Z0"`` the conventional one) at one operating point."""
+    """The fronts of one run (``"Z0"`` the conventional one) at one operating point.
+
+    Attributes
+    ----------
+    fronts : dict
+        Name (preset or netlist text; ``"Z0"``) -> :class:`Front`, whose ``points`` hold the
+        designs (values, RMS, ratios) sorted by BA and whose ``hypervolume`` is its quality.
+    point : OperatingPoint
+    wall_s : float
+        Wall time of the run, Dask start-up included.
+    cluster_startup_s : float
+    reference_point : tuple of float
+        Hypervolume reference in (BA / BA_pas, DTL / DTL_pas).
+
+    Examples
+    --------
+    >>> from studies.pareto.run import run_fronts
+    >>> fs = run_fronts([], points=3, progress=False)
+    >>> fs.speed_m_s, sorted(fs.to_dict())[:2]
+    (20.0, ['cluster_startup_s', 'fronts'])
+    """
 
     fronts: dict
     point: OperatingPoint

@@ -69,6 +69,46 @@ def run_fronts(networks, points: int = DEFAULTS["points"], point: OperatingPoint
     One Dask cluster (``scheduler``, see :func:`~studies.pareto.protection.dask_client`) serves all
     networks. Every network front of the returned :class:`FrontSet` (``"Z0"`` the conventional
     one) carries its ``dominance`` against the conventional one.
+
+    Parameters
+    ----------
+    networks : iterable of str
+        Preset names or netlist texts (``None`` entries are skipped: the conventional front is
+        always computed).
+    points : int, default 30
+        Points per front (at least 2).
+    point : OperatingPoint, optional
+        Default :meth:`OperatingPoint.at`.
+    n_starts : int, default 2
+        Scrambled-Sobol IPOPT starts protecting each point.
+    seed : int, default 0
+        Seed of the starts.
+    progress : bool, default True
+        tqdm bars on stderr.
+    scheduler : None, str or distributed.Client, optional
+        ``None`` a new local Dask cluster (closed afterwards), ``"tcp://HOST:PORT"`` an existing
+        one, ``"sync"`` no Dask (every solve in this process), or a ``Client``.
+    budget : int, default 300
+        IPOPT iteration limit per solve.
+    anchor_starts : int, default 8
+        Extra starts of each of the two anchor solves.
+
+    Returns
+    -------
+    FrontSet
+
+    Raises
+    ------
+    InputError
+        For ``points`` < 2, an unknown preset or a malformed netlist (before any cluster starts).
+
+    Examples
+    --------
+    The conventional front alone (the damper's exact 1-D problem; no Dask):
+
+    >>> fronts = run_fronts([], points=4, progress=False)
+    >>> list(fronts.fronts), len(fronts.fronts["Z0"].points)
+    (['Z0'], 4)
     """
     if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or points < 2:
         raise InputError(f"points must be an integer >= 2, got {points!r}")
