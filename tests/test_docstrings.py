@@ -69,29 +69,85 @@ def signature_names(obj) -> tuple[list[str], set[str]]:
     return [p.name for p in params if p.kind not in var], {p.name for p in params if p.kind in var}
 
 
-@pytest.mark.parametrize("obj", list(public_objects()))
-def test_documented(obj):
+def problem(obj) -> str | None:
+    """What is wrong with the documentation of ``obj``, or None."""
     doc = inspect.getdoc(obj) if inspect.isfunction(obj) else obj.__dict__.get("__doc__")
-    assert doc and doc.strip(), f"{obj.__qualname__} has no docstring"
+    if not (doc and doc.strip()):
+        return f"{obj.__qualname__} has no docstring"
     doc = inspect.cleandoc(doc)
     examples = section(doc, "Examples")
-    assert examples and any(line.lstrip().startswith(">>>") for line in examples), \
-        f"{obj.__qualname__}: no Examples section with a doctest"
+    if not (examples and any(line.lstrip().startswith(">>>") for line in examples)):
+        return f"{obj.__qualname__}: no Examples section with a doctest"
     if inspect.isclass(obj) and issubclass(obj, BaseException):
-        return      # an exception's constructor is Exception's (*args)
+        return None     # an exception's constructor is Exception's (*args)
     named, var = signature_names(obj)
     params = section(doc, "Parameters")
     if params is None and inspect.isclass(obj):
         attrs = section(doc, "Attributes")
         if attrs is not None:       # a dataclass: the fields it lists that are constructor arguments
             documented = [n for n in entries(attrs) if n in named]
-            assert documented == named, f"{obj.__qualname__}: Attributes {documented} != fields {named}"
-            return
+            return None if documented == named else \
+                f"{obj.__qualname__}: Attributes {documented} != fields {named}"
     if not named:
-        return
-    assert params is not None, f"{obj.__qualname__}: no Parameters section for {named}"
+        return None
+    if params is None:
+        return f"{obj.__qualname__}: no Parameters section for {named}"
     documented = [n for n in entries(params) if n not in var]
-    assert documented == named, f"{obj.__qualname__}: Parameters {documented} != signature {named}"
+    return None if documented == named else f"{obj.__qualname__}: Parameters {documented} != signature {named}"
+
+
+@pytest.mark.parametrize("obj", list(public_objects()))
+def test_documented(obj):
+    assert problem(obj) is None, problem(obj)
+
+
+def _swapped(a, b):
+    """Two parameters in the wrong order.
+
+    Parameters
+    ----------
+    b : int
+    a : int
+
+    Examples
+    --------
+    >>> 1
+    1
+    """
+
+
+def _undocumented_kwarg(a, *, flag=False, **kwargs):
+    """One keyword left out; ``**kwargs`` may be.
+
+    Parameters
+    ----------
+    a : int
+
+    Examples
+    --------
+    >>> 1
+    1
+    """
+
+
+def _no_example(a):
+    """Parameters but no example.
+
+    Parameters
+    ----------
+    a : int
+    """
+
+
+def test_checker_catches_mistakes():
+    """The check fails where it must (and passes a well-documented function)."""
+    assert "!= signature ['a', 'b']" in problem(_swapped)
+    assert "!= signature ['a', 'flag']" in problem(_undocumented_kwarg)
+    assert "no Examples" in problem(_no_example)
+    assert problem(lambda: None) is not None          # no docstring
+    assert problem(problem) is not None               # this helper has no Examples
+    from formulations import evaluate_at
+    assert problem(evaluate_at) is None
 
 
 def test_section_parser():
