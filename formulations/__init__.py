@@ -29,7 +29,10 @@ True
 from __future__ import annotations
 
 from importlib import import_module
-from typing import TYPE_CHECKING
+
+#: True for type checkers only (mypy and pyright know the name); importing typing would cost more
+#: than this whole module
+TYPE_CHECKING = False
 
 #: public name -> module that defines it (imported on first access, PEP 562)
 _EXPORTS = {
