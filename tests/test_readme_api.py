@@ -29,7 +29,8 @@ def api_blocks(text: str) -> list[str]:
 def _params():
     out = []
     for i, code in enumerate(api_blocks(README.read_text())):
-        marks = [pytest.mark.dask, pytest.mark.slow] if "run_atlas(" in code else \
+        # run_bound (issue 11) runs its starts on Dask as the atlas does
+        marks = [pytest.mark.dask, pytest.mark.slow] if "run_atlas(" in code or "run_bound(" in code else \
             [pytest.mark.slow] if "run_fronts(" in code else []
         out.append(pytest.param(code, id=f"example{i + 1}", marks=marks))
     return out
