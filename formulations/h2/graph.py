@@ -226,22 +226,32 @@ def unvech(x, n: int):
     return ca.vertcat(*[ca.horzcat(*[x[idx[(i, j)]] for j in range(n)]) for i in range(n)])
 
 
-class _Graph:
-    """The per-(topology, vehicle, road) pieces: SX functions around one Linsol node."""
+class LyapunovH2:
+    """The vech-Lyapunov H2 of one ``SX`` state space ``(A, B, C)`` in a parameter column ``p``.
 
-    def __init__(self, model: QuarterCar, vehicle: Vehicle, road: Road):
-        names = model.parameter_names
-        p = ca.SX.sym("p", len(names))
-        params = {name: p[i] for i, name in enumerate(names)}
-        A, B, C = model.state_space(vehicle, params, road.decay_per_s, road.gain, CASADI)
+    ``A P + P A^T + B B^T = 0`` becomes ``M vech(P) = r`` (:func:`lyapunov_vech_system`); ``M``
+    and ``r`` are an ``SX`` function of ``p``, the solve one MX :class:`casadi.Linsol` node
+    (:data:`LINSOL_PLUGIN`) refined :data:`REFINE_STEPS` times. Any loop written as an ``SX``
+    graph (a netlist's quarter car, or the closed loop of :mod:`formulations.bound`) shares this
+    one implementation.
+
+    Examples
+    --------
+    >>> p = ca.SX.sym("p")
+    >>> h = LyapunovH2(p, -p * ca.SX.eye(1), ca.SX.ones(1, 1), ca.SX.ones(1, 1), 1.0)
+    >>> float(h.evaluate(2.0)[0])            # x' = -p x + w: variance 1/(2p)
+    0.25
+    """
+
+    def __init__(self, p: ca.SX, A, B, C, noise_intensity: float):
         A, B, C = ca.SX(A), ca.SX(B), ca.SX(C)
         n = A.shape[0]
-        self.n_params, self.n_states = len(names), n
+        self.n_params, self.n_states = p.shape[0], n
         self.sparsity, nonzeros, rhs = lyapunov_vech_system(A, ca.mtimes(B, B.T))
         self.pre = ca.Function("h2_lyap_system", [p], [nonzeros, rhs], ["p"], ["M_nz", "rhs"])
         x = ca.SX.sym("vechP", self.sparsity.size1())
         P = unvech(x, n)
-        variance = road.noise_intensity * ca.sum2(ca.times(ca.mtimes(C, P), C))
+        variance = noise_intensity * ca.sum2(ca.times(ca.mtimes(C, P), C))
         self.post = ca.Function("h2_variance", [p, x], [variance], ["p", "vechP"], ["variance"])
         self.pivots = ca.Function("h2_ldl_pivots", [x], [_ldl_pivots(P)], ["vechP"], ["pivots"])
         self.linsol = ca.Linsol("h2_lyap", LINSOL_PLUGIN, self.sparsity, dict(LINSOL_OPTIONS))
@@ -254,6 +264,27 @@ class _Graph:
         for _ in range(REFINE_STEPS):
             x = x + self.linsol.solve(M, rhs - ca.mtimes(M, x))
         return x
+
+    def variances(self, p):
+        """The output variances q diag(C P C^T) for an MX parameter column ``p``."""
+        return self.post(p, self.vech_solution(p))
+
+    def evaluate(self, p_value) -> np.ndarray:
+        """The variances at a numeric ``p`` (a convenience for checks; builds a small Function)."""
+        p = ca.MX.sym("p", self.n_params)
+        f = ca.Function("h2_variances", [p], [self.variances(p)])
+        return np.array(f(np.atleast_1d(np.asarray(p_value, dtype=float)))).ravel()
+
+
+class _Graph(LyapunovH2):
+    """The per-(topology, vehicle, road) pieces: SX functions around one Linsol node."""
+
+    def __init__(self, model: QuarterCar, vehicle: Vehicle, road: Road):
+        names = model.parameter_names
+        p = ca.SX.sym("p", len(names))
+        params = {name: p[i] for i, name in enumerate(names)}
+        A, B, C = model.state_space(vehicle, params, road.decay_per_s, road.gain, CASADI)
+        super().__init__(p, A, B, C, road.noise_intensity)
 
 
 def _ldl_pivots(P):
@@ -430,5 +461,5 @@ __all__ = [
     "CASADI", "LINSOL_PLUGIN", "LINSOL_OPTIONS", "REFINE_STEPS", "OUTPUTS", "BufferedFunction",
     "rms_expression", "variance_expression", "stability_indicator_expression", "rms_function",
     "rms_jacobian_function", "log_objective_function", "stability_function", "evaluate_casadi",
-    "parameter_vector", "in_trusted_band", "lyapunov_vech_system", "unvech", "vech_index",
+    "parameter_vector", "in_trusted_band", "lyapunov_vech_system", "unvech", "vech_index", "LyapunovH2",
 ]

@@ -129,6 +129,49 @@ class QuarterCar:
         C = ops.vcat([ba, sws, dtl])
         return A, B, C
 
+    def port_state_space(self, vehicle: Vehicle, params: dict, decay_per_s, gain, ops=NUMPY):
+        """:meth:`state_space` plus a force port between body and stator.
+
+        Returns ``(A, B, C, B_port, C_port, D_port)``. In the same scaled coordinates as
+        :meth:`state_space`, ``x' = A x + B w + B_port F`` and ``y = C x + D_port F`` for a force F
+        on the body (node ``s``) and its reaction on the stator (node ``us``), in circuit terms a
+        current injected into node ``s`` and drawn from ``us``: it enters the cut-set equations of
+        the tree capacitors m_s (+1) and m_us (-1) and is scaled as the source column is.
+        ``D_port`` (3 x 1) is the outputs' direct response to F: BA is an acceleration, which a
+        force changes at once (SWS and DTL entries are 0). ``C_port x = v_s - v_us`` (the two
+        capacitor voltages, unscaled). Closing the port with ``F = -c (v_s - v_us)`` is a damper c
+        between body and stator. The vehicle's motor coil (if any) is the caller's business:
+        pass a coil-free vehicle.
+
+        Examples
+        --------
+        >>> from formulations.model.netlist import Netlist
+        >>> A, B, C, Bp, Cp, Dp = QuarterCar(Netlist.parse("a-b:C")).port_state_space(
+        ...     Vehicle(), {"C": 0.0}, 1.38, 0.1)
+        >>> Bp.shape, Cp.shape, round(1 / float(Dp[0, 0]), 9)   # a force accelerates the body by F / m_s
+        ((7, 1), (1, 7), 320.0)
+        """
+        circ = self.circuit
+        if self.conserved.shape[1]:
+            # the port force could excite a deflated conserved mode; no loop used with a port has one
+            raise ValueError("port_state_space needs a loop without conserved modes")
+        A, B, C = self.state_space(vehicle, params, decay_per_s, gain, ops)
+        E, _, _ = circ.assemble(self.branch_values(vehicle, params), ops)
+        n = circ.n_cap_states + len(circ.link_idx["L"])
+        root_d = ops.sqrt(ops.diag_of(E))
+        E_hat = ops.div(E, ops.outer(root_d, root_d))
+        ms = circ.cap_voltage_index("m_s")
+        pair = np.zeros((n, 1))
+        pair[ms, 0] = 1.0
+        pair[circ.cap_voltage_index("m_us"), 0] = -1.0
+        b_port = ops.solve(E_hat, ops.div(ops.const(pair), ops.col(root_d)))
+        B_port = ops.vcat([b_port, ops.zeros(1, 1)])
+        inv_root = ops.div(ops.const(np.ones((n, 1))), ops.col(root_d))
+        C_port = ops.hcat([ops.mul_row(ops.const(pair.reshape(1, n)), ops.tr(inv_root)), ops.zeros(1, 1)])
+        # BA = v_s' (as in state_space): its row of b_port, unscaled
+        D_port = ops.vcat([ops.row(b_port, ms) * ops.elem(inv_root, ms), ops.zeros(2, 1)])
+        return A, B, C, B_port, C_port, D_port
+
 
 def make_quarter_car(network: "Netlist | str | None") -> QuarterCar:
     """QuarterCar from a netlist, its text, or None for the damper Z0."""

@@ -1,0 +1,177 @@
+"""The bound problem of one spec at one operating point: the Table 2 objective over an immittance form.
+
+    min J = DTL/DTL_pas  s.t.  BA/BA_pas - 1 <= 0,  SWS/SWS_pas - 1 <= 0,  DTL/DTL_pas - 1 <= 0,
+
+with the Table 2 baseline of the same operating point (:mod:`formulations.problems.table2`),
+over the free parameters of :mod:`.form` (no constraint left for positive realness). The
+closed loop is :func:`.loop.closed_loop`; its CasADi graph (the vech-Lyapunov H2 of
+:class:`formulations.h2.graph.LyapunovH2`, exact derivatives) is built once per
+(spec, operating point) and process, and :meth:`BoundProblem.rms` re-evaluates a point with
+the refined numpy path (:func:`formulations.h2.lyapunov.rms_from_state_space`), which also
+decides stability: an unstable or numerically undamped loop has no RMS, never a number.
+
+Bounds. Every parameter lies in [-:data:`THETA_BOUND`, :data:`THETA_BOUND`], and r, s, beta
+(which enter squared) in [0, THETA_BOUND], which also removes their sign-flip redundancy.
+In the scaled coordinates a damper-like suspension has parameters of order one; 30 allows
+scaled poles up to r^2 = 900, i.e. 9000 rad/s, and gains up to ~1000 Y0, far outside the
+quarter car's band (0.5 .. 100 rad/s), while keeping IPOPT away from the infinite-parameter
+limits where the loop grows stiff (and leaves the vech solve's trusted band).
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from formulations.bound import form
+from formulations.bound.admittance import OptimalAdmittance, admittance
+from formulations.bound.loop import admittance_scale, check_spec, closed_loop
+from formulations.bound.spec import BoundSpec
+from formulations.errors import InputError, NotStable
+from formulations.h2.lyapunov import RMS, rms_from_state_space
+from formulations.model.circuit import NUMPY
+from formulations.model.quartercar import OUTPUTS
+from formulations.operating_point import OperatingPoint
+from formulations.problems.table2 import CONSTRAINTS, table2_problem
+
+#: |theta| bound of every scaled parameter (see the module notes)
+THETA_BOUND = 30.0
+def _is_squared(name: str) -> bool:
+    return name in ("s", "beta") or (name[0] == "r" and name[1:].isdigit())
+
+
+class BoundProblem:
+    """One bound search: a spec at an operating point (picklable; CasADi objects built lazily).
+
+    Examples
+    --------
+    >>> p = bound_problem(BoundSpec(0), OperatingPoint.at())
+    >>> p.names, p.dim
+    (('s',), 1)
+    >>> J, g = p.objective_and_constraints(p.rms(p.damper_start(860.6)))
+    >>> round(J, 12), bool(np.all(np.abs(g) < 1e-12))
+    (1.0, True)
+    """
+
+    def __init__(self, spec: BoundSpec, point: OperatingPoint):
+        if not isinstance(spec, BoundSpec):
+            raise InputError(f"spec must be a BoundSpec, got {type(spec).__name__}")
+        check_spec(spec, point)
+        self.spec, self.point = spec, point
+        self.names = form.parameter_names(spec)
+        self.dim = len(self.names)
+        self.lower = np.array([0.0 if _is_squared(n) else -THETA_BOUND for n in self.names])
+        self.upper = np.full(self.dim, THETA_BOUND)
+        self._table2 = table2_problem(None, point)
+
+    def __getstate__(self):
+        return {"spec": self.spec, "point": self.point}
+
+    def __setstate__(self, state):
+        self.__init__(state["spec"], state["point"])
+
+    def __repr__(self) -> str:
+        return f"BoundProblem({self.spec!r}, speed {self.point.speed_m_s} m/s, coil {self.point.coil})"
+
+    @property
+    def admittance_scale_S(self) -> float:
+        """Y0 (siemens) of the scaled form."""
+        return admittance_scale(self.point)
+
+    def baseline(self) -> RMS:
+        return self._table2.baseline()
+
+    # -- the loop ------------------------------------------------------------------------------
+    def _check(self, x) -> np.ndarray:
+        x = np.asarray(x, dtype=float).reshape(-1)
+        if x.shape != (self.dim,):
+            raise InputError(f"expected {self.dim} parameters ({', '.join(self.names)}), got {x.size}")
+        return x
+
+    def state_space(self, x):
+        """Closed-loop ``(A, B, C)`` (numpy) at x."""
+        return closed_loop(self.spec, [float(v) for v in self._check(x)], self.point, NUMPY)
+
+    def rms(self, x) -> RMS | None:
+        """RMS (BA, SWS, DTL) by the refined numpy path, or None where the loop is not stable."""
+        A, B, C = self.state_space(x)
+        try:
+            return rms_from_state_space(A, B, C, self.point.noise_intensity)
+        except NotStable:
+            return None
+
+    def objective_and_constraints(self, rms: RMS) -> tuple[float, np.ndarray]:
+        """J and g of :meth:`casadi_nlp` from an RMS (the Table 2 ratios)."""
+        return self._table2.objective_and_constraints(rms)
+
+    def casadi_nlp(self):
+        """``(x, J, g)``: an MX column (dim x 1), J = DTL/DTL_pas, g (3,) as in Table 2.
+
+        Only meaningful where the loop is stable (check optima with :meth:`rms`).
+        """
+        return _nlp(self.spec, self.point)
+
+    # -- results and starts --------------------------------------------------------------------
+    def admittance(self, x) -> OptimalAdmittance:
+        """The network's electrical admittance Y(s) at x (before the coil and the motor constant), SI."""
+        return admittance(self.spec, self._check(x), self.point)
+
+    def damper_start(self, damping_Ns_per_m: float) -> np.ndarray:
+        """The point of this spec whose network is the damper c (Y = c / k_t k_e), other states decoupled."""
+        c = float(damping_Ns_per_m)
+        if not c > 0:
+            raise InputError(f"damping must be positive, got {damping_Ns_per_m!r}")
+        y_hat = c / (self.point.motor_constant * self.admittance_scale_S)
+        return form.constant_point(self.spec, 1.0 / y_hat if self.point.vehicle.has_coil else y_hat)
+
+    def pad(self, x_from, spec_from: BoundSpec) -> np.ndarray:
+        """Embed a point of a smaller spec here with the same admittance (see :func:`.form.pad`)."""
+        return form.pad(self.spec, x_from, spec_from)
+
+    def warm_start(self, x_from, spec_from: BoundSpec, rng: np.random.Generator, kick: float = 1e-2) -> np.ndarray:
+        """:meth:`pad`, then the new state's parameters kicked by ``kick`` N(0, 1).
+
+        The padded point is a stationary point of J in those parameters (Y depends on the new
+        state only through products such as (g - r l)(g + r l)), so IPOPT started exactly there
+        stays on the smaller degree's optimum; the kick changes J by O(kick^2) only.
+        """
+        x = self.pad(x_from, spec_from)
+        for name in form.new_parameters(self.spec, spec_from):
+            x[self.names.index(name)] += kick * rng.normal()
+        return np.clip(x, self.lower, self.upper)
+
+    def random_start(self, rng: np.random.Generator) -> np.ndarray:
+        """A random start (a passive point, in the active form for active specs): the loop is stable."""
+        return np.clip(form.random_point(self.spec, rng), self.lower, self.upper)
+
+
+def bound_problem(spec: BoundSpec, point: OperatingPoint | None = None) -> BoundProblem:
+    """The bound problem of ``spec`` at ``point`` (default :meth:`OperatingPoint.at`)."""
+    return BoundProblem(spec, point if point is not None else OperatingPoint.at())
+
+
+@lru_cache(maxsize=64)
+def _h2(spec: BoundSpec, point: OperatingPoint):
+    import casadi as ca
+
+    from formulations.h2.graph import CASADI, LyapunovH2
+
+    theta = ca.SX.sym("theta", len(form.parameter_names(spec)))
+    A, B, C = closed_loop(spec, [theta[i] for i in range(theta.shape[0])], point, CASADI)
+    return LyapunovH2(theta, A, B, C, point.noise_intensity)
+
+
+@lru_cache(maxsize=64)
+def _nlp(spec: BoundSpec, point: OperatingPoint):
+    import casadi as ca
+
+    h2 = _h2(spec, point)
+    x = ca.MX.sym("x", h2.n_params)
+    rms = ca.sqrt(h2.variances(x))
+    base = table2_problem(None, point).baseline()
+    ratios = [rms[i] / base[k] for i, k in enumerate(OUTPUTS)]
+    g = ca.vertcat(*[ratios[OUTPUTS.index(k)] - 1.0 for k in CONSTRAINTS])
+    return x, ratios[OUTPUTS.index("DTL")], g
+
+
+__all__ = ["THETA_BOUND", "BoundProblem", "bound_problem"]
