@@ -107,7 +107,9 @@ class BoundProblem:
     def casadi_nlp(self):
         """``(x, J, g)``: an MX column (dim x 1), J = DTL/DTL_pas, g (3,) as in Table 2.
 
-        Only meaningful where the loop is stable (check optima with :meth:`rms`).
+        J and g are NaN where the closed loop is not Hurwitz (an in-graph Lyapunov test,
+        :meth:`formulations.h2.graph.LyapunovH2.hurwitz_pivots`); re-evaluate optima with :meth:`rms`,
+        which also rejects loops too lightly damped to resolve.
         """
         return _nlp(self.spec, self.point)
 
@@ -167,7 +169,11 @@ def _nlp(spec: BoundSpec, point: OperatingPoint):
 
     h2 = _h2(spec, point)
     x = ca.MX.sym("x", h2.n_params)
-    rms = ca.sqrt(h2.variances(x))
+    # NaN (a failed evaluation: IPOPT cuts the step back) where the loop is not Hurwitz: there the
+    # vech solve returns a finite but meaningless number that would steer IPOPT into the unstable
+    # region (the active form can leave the stable set; the value's derivatives are unaffected)
+    stable = ca.mmin(h2.hurwitz_pivots(x)) > 0
+    rms = ca.sqrt(h2.variances(x)) + ca.if_else(stable, 0.0, np.nan)
     base = table2_problem(None, point).baseline()
     ratios = [rms[i] / base[k] for i, k in enumerate(OUTPUTS)]
     g = ca.vertcat(*[ratios[OUTPUTS.index(k)] - 1.0 for k in CONSTRAINTS])

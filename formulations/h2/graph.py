@@ -269,6 +269,23 @@ class LyapunovH2:
         """The output variances q diag(C P C^T) for an MX parameter column ``p``."""
         return self.post(p, self.vech_solution(p))
 
+    def hurwitz_pivots(self, p):
+        """LDL^T pivots of the normalised solution X of ``A X + X A^T + I = 0`` (MX column).
+
+        By Lyapunov's theorem A is Hurwitz if and only if X > 0, i.e. every pivot is positive,
+        whatever the controllability of (A, B) (the pivots of :func:`stability_indicator_expression`
+        need it). It reuses the factorization of the same ``M`` (one more pair of triangular
+        solves with the ``qr`` cache), so it is a cheap in-graph stability test.
+        """
+        nonzeros, _ = self.pre(p)
+        M = ca.MX(self.sparsity, nonzeros)
+        n = self.n_states
+        rhs = ca.DM([-1.0 if i == j else 0.0 for j in range(n) for i in range(j, n)])
+        x = self.linsol.solve(M, rhs)
+        for _ in range(REFINE_STEPS):
+            x = x + self.linsol.solve(M, rhs - ca.mtimes(M, x))
+        return self.pivots(x)
+
     def evaluate(self, p_value) -> np.ndarray:
         """The variances at a numeric ``p`` (a convenience for checks; builds a small Function)."""
         p = ca.MX.sym("p", self.n_params)
