@@ -202,3 +202,48 @@ def test_unstable_loop_has_no_rms_and_problem_pickles():
     q = pickle.loads(pickle.dumps(p))
     assert q.names == p.names and q.spec == p.spec and q.point == p.point
     assert bound_problem(BoundSpec(0)).rms([0.0]) is None   # no damping at all: undamped loop
+
+
+def test_casadi_objective_is_nan_where_the_loop_is_not_hurwitz():
+    import casadi as ca
+
+    p = bound_problem(BoundSpec(1, active=True))
+    x, J, g = p.casadi_nlp()
+    f = ca.Function("f", [x], [J, g])
+    unstable = [1.0, 1.0, -50.0, 0.0]
+    assert p.rms(unstable) is None
+    assert np.isnan(float(f(unstable)[0])) and np.all(np.isnan(np.array(f(unstable)[1])))
+    stable = p.random_start(np.random.default_rng(1))
+    assert np.isfinite(float(f(stable)[0]))
+
+
+def test_hurwitz_pivots_decide_stability_without_controllability():
+    import casadi as ca
+
+    from formulations.h2.graph import LyapunovH2
+
+    a = ca.SX.sym("a")
+    # x2 is uncontrollable from B; its rate is a: stable iff a < 0
+    A = ca.vertcat(ca.horzcat(-1.0, 0.0), ca.horzcat(0.0, a))
+    h = LyapunovH2(a, A, ca.DM([[1.0], [0.0]]), ca.DM([[1.0, 1.0]]), 1.0)
+    y = ca.MX.sym("y")
+    piv = ca.Function("piv", [y], [h.hurwitz_pivots(y)])
+    assert np.all(np.array(piv(-0.5)) > 0)
+    assert np.any(np.array(piv(0.5)) <= 0)
+
+
+def test_admittance_to_dict_is_json_and_round_trips_the_response():
+    import json
+
+    p = bound_problem(BoundSpec(3, "improper"))
+    y = p.admittance(p.random_start(np.random.default_rng(2)))
+    d = json.loads(json.dumps(y.to_dict()))
+    assert d["den"][0] == 1.0 and len(d["num"]) == len(d["den"]) + 1 and d["improper_F"] > 0
+    w = np.array([0.5, 5.0, 50.0])
+    poly = np.polyval(d["num"], 1j * w) / np.polyval(d["den"], 1j * w)
+    np.testing.assert_allclose(y.response(w), poly, rtol=1e-10)
+
+
+def test_spec_round_trips():
+    for spec in (BoundSpec(0), BoundSpec(4, "improper", True)):
+        assert BoundSpec.from_dict(spec.to_dict()) == spec
