@@ -165,7 +165,7 @@ def test_random_passive_points_are_positive_real():
 
 def test_active_admittance_with_negative_feedthrough_is_not_positive_real():
     p = bound_problem(BoundSpec(1, active=True))
-    y = p.admittance([1.0, 0.5, 0.5, -0.3])     # Y(inf) = -0.3 Y0 < 0
+    y = p.admittance([1.0, 0.5, -0.3])     # Y(inf) = -0.3 Y0 < 0
     assert not y.verdict().positive_real
 
 
@@ -198,7 +198,7 @@ def test_degree_one_warm_started_from_degree_zero_is_better():
 
 def test_unstable_loop_has_no_rms_and_problem_pickles():
     p = bound_problem(BoundSpec(1, active=True))
-    assert p.rms([1.0, 1.0, -50.0, 0.0]) is None     # positive feedback through the controller
+    assert p.rms([1.0, -50.0, 0.0]) is None     # positive feedback through the controller
     q = pickle.loads(pickle.dumps(p))
     assert q.names == p.names and q.spec == p.spec and q.point == p.point
     assert bound_problem(BoundSpec(0)).rms([0.0]) is None   # no damping at all: undamped loop
@@ -210,7 +210,7 @@ def test_casadi_objective_is_nan_where_the_loop_is_not_hurwitz():
     p = bound_problem(BoundSpec(1, active=True))
     x, J, g = p.casadi_nlp()
     f = ca.Function("f", [x], [J, g])
-    unstable = [1.0, 1.0, -50.0, 0.0]
+    unstable = [1.0, -50.0, 0.0]
     assert p.rms(unstable) is None
     assert np.isnan(float(f(unstable)[0])) and np.all(np.isnan(np.array(f(unstable)[1])))
     stable = p.random_start(np.random.default_rng(1))
@@ -247,3 +247,16 @@ def test_admittance_to_dict_is_json_and_round_trips_the_response():
 def test_spec_round_trips():
     for spec in (BoundSpec(0), BoundSpec(4, "improper", True)):
         assert BoundSpec.from_dict(spec.to_dict()) == spec
+
+
+@pytest.mark.parametrize("zero_inputs", [(0,), (0, 1)])
+def test_to_active_permutes_and_rescales_to_the_chart(zero_inputs):
+    # B_i = g_i - r_i l_i = 0 for the listed states: the chart b_1 = 1 needs a permutation (or C = 0)
+    spec = BoundSpec(2)
+    x = bound_problem(spec).random_start(np.random.default_rng(4))
+    names = parameter_names(spec)
+    for i in zero_inputs:
+        x[names.index(f"g{i + 1}")] = x[names.index(f"r{i + 1}")] * x[names.index(f"l{i + 1}")]
+    active = BoundSpec(2, active=True)
+    y = full_response(active, bound_problem(active).pad(x, spec), POINT, OMEGA)
+    np.testing.assert_allclose(y, full_response(spec, x, POINT, OMEGA), rtol=1e-12)

@@ -46,10 +46,18 @@ Active form (the price of passivity)
 ------------------------------------
 Every Hurwitz matrix is similar to one with ``A + A^T <= 0`` (take a Lyapunov solution X of
 ``A X + X A^T < 0`` and change coordinates with X^1/2), and then orthogonally to
-``J - diag(r)^2``; B, C and D are free. So ``Ahat = J - diag(r)^2``, ``Bhat = b``,
-``Chat = c^T``, ``Dhat = d``, ``bhat = beta^2`` reaches every stable immittance of degree n (and
-marginal ones, which the closed-loop stability test rejects). Every passive point is an active
-point (:func:`to_active`), so the active optimum can only be lower.
+``J - diag(r)^2``; B, C and D are free. So ``Ahat = J - diag(r)^2``, ``Chat = c^T``,
+``Dhat = d``, ``bhat = beta^2`` and ``Bhat = (1, b_2, ..., b_n)`` reach every stable
+immittance of degree n (and marginal ones, which the closed-loop stability test rejects).
+
+*Redundancy.* The form ``A = J - diag(r)^2`` is kept by the signed permutations and, unlike the
+passive form (whose scale the KYP solution X = I fixes), by a uniform scaling ``x -> alpha x``,
+which maps (B, C) to (alpha B, C / alpha) and leaves Y unchanged: a continuous redundancy, a
+flat valley for IPOPT. It is removed by the chart ``b_1 = 1``: a realisation with some
+``B_k != 0`` is brought there by a permutation (k to 1) and alpha = 1/B_k; one with B = 0 is a
+constant Y = D, which is also ``B = e_1, C = 0``. So ``b_1`` is not a parameter. Every passive
+point is an active point (:func:`to_active` does that chart change), so the active optimum can
+only be lower.
 
 The realisations are computed from plain Python scalars, so the same code serves floats
 (numpy) and CasADi ``SX`` symbols.
@@ -77,11 +85,12 @@ def parameter_names(spec: BoundSpec) -> tuple[str, ...]:
     >>> parameter_names(BoundSpec(2, "improper"))
     ('r1', 'l1', 'g1', 's', 'beta')
     >>> parameter_names(BoundSpec(2, active=True))
-    ('r1', 'b1', 'c1', 'r2', 'b2', 'c2', 'j21', 'd')
+    ('r1', 'c1', 'r2', 'b2', 'c2', 'j21', 'd')
     """
     n = spec.n_states
     per_state = ("r", "b", "c") if spec.active else ("r", "l", "g")
-    names = [f"{k}{i + 1}" for i in range(n) for k in per_state]
+    # b1 = 1 is the active form's chart (see the module notes)
+    names = [f"{k}{i + 1}" for i in range(n) for k in per_state if not (spec.active and k == "b" and i == 0)]
     names += coupling_names(n)
     names.append("d" if spec.active else "s")
     if spec.improper:
@@ -116,7 +125,7 @@ def scaled_realisation(spec: BoundSpec, theta):
             A[i][k] = j
             A[k][i] = -j
     if spec.active:
-        B = [v[f"b{i + 1}"] for i in range(n)]
+        B = [1.0] + [v[f"b{i + 1}"] for i in range(1, n)]
         C = [v[f"c{i + 1}"] for i in range(n)]
         D = v["d"]
     else:
@@ -132,19 +141,39 @@ def scaled_realisation(spec: BoundSpec, theta):
 
 
 def to_active(spec: BoundSpec, x) -> np.ndarray:
-    """The active-form parameters of a passive point (same immittance, same state coordinates)."""
+    """The active-form parameters of a passive point: the same immittance, in the chart b_1 = 1.
+
+    Examples
+    --------
+    >>> to_active(BoundSpec(1), [1.0, 0.5, 1.5, 0.0]).tolist()     # B = 1, C = 2, D = 0.25
+    [1.0, 2.0, 0.25]
+    """
     if spec.active:
         return np.asarray(x, dtype=float).copy()
     n = spec.n_states
-    v = dict(zip(parameter_names(spec), np.asarray(x, dtype=float)))
+    x = [float(v) for v in np.asarray(x, dtype=float)]
+    A, B, C, D, _ = scaled_realisation(spec, x)
+    A, B, C = np.array(A, dtype=float).reshape(n, n), np.array(B, dtype=float), np.array(C, dtype=float)
+    if n:
+        k = int(np.argmax(np.abs(B)))
+        if B[k] == 0.0:
+            B, C = np.eye(n)[0], np.zeros(n)          # Y = D: any B with C = 0
+        else:
+            order = list(range(n))
+            order[0], order[k] = k, 0                  # a permutation keeps J skew and R diagonal
+            A, B, C = A[np.ix_(order, order)], B[order], C[order]
+            alpha = 1.0 / B[0]
+            B, C = alpha * B, C / alpha
     out = {}
-    for i in range(1, n + 1):
-        r, l_, g = v[f"r{i}"], v[f"l{i}"], v[f"g{i}"]
-        out.update({f"r{i}": r, f"b{i}": g - r * l_, f"c{i}": g + r * l_})
-    out.update({k: v[k] for k in coupling_names(n)})
-    out["d"] = v["s"] ** 2 + sum(v[f"l{i}"] ** 2 for i in range(1, n + 1))
+    for i in range(n):
+        out[f"r{i + 1}"] = float(np.sqrt(max(-A[i, i], 0.0)))
+        out[f"b{i + 1}"] = float(B[i])
+        out[f"c{i + 1}"] = float(C[i])
+        for j in range(i):
+            out[f"j{i + 1}{j + 1}"] = float(A[i, j])
+    out["d"] = float(D)
     if spec.improper:
-        out["beta"] = v["beta"]
+        out["beta"] = x[parameter_names(spec).index("beta")]
     target = BoundSpec(spec.degree, spec.branch, True)
     return np.array([out[k] for k in parameter_names(target)])
 
@@ -157,7 +186,8 @@ def pad(spec_to: BoundSpec, x_from, spec_from: BoundSpec) -> np.ndarray:
     """Embed a point of ``spec_from`` in ``spec_to`` with the same immittance.
 
     New states are decoupled (zero J couplings) and invisible: r = :data:`PAD_RATE`, and
-    l = g = 0 (passive) or b = c = 0 (active); a proper point gets beta = 0 in the improper branch.
+    l = g = 0 (passive) or b = c = 0 (active; a first state gets the chart's b_1 = 1 with c_1 = 0);
+    a proper point gets beta = 0 in the improper branch.
     Passive points may go to the active form, not back; improper points stay improper.
 
     Examples
@@ -202,7 +232,8 @@ def new_parameters(spec_to: BoundSpec, spec_from: BoundSpec) -> list[str]:
     out += [c for c in coupling_names(n) if c not in old]
     if spec_to.improper and not spec_from.improper:
         out.append("beta")
-    return out
+    names = parameter_names(spec_to)
+    return [k for k in out if k in names]
 
 
 def constant_point(spec: BoundSpec, value: float) -> np.ndarray:

@@ -10,6 +10,15 @@ closed loop is :func:`.loop.closed_loop`; its CasADi graph (the vech-Lyapunov H2
 the refined numpy path (:func:`formulations.h2.lyapunov.rms_from_state_space`), which also
 decides stability: an unstable or numerically undamped loop has no RMS, never a number.
 
+The operating point's element box plays no part (the search is over admittances, not element
+values); it matters only to the atlas networks a bound is compared with.
+
+Warm starts. A point padded from a smaller degree (:meth:`BoundProblem.pad`) has the same J but
+is a stationary point in the new state's parameters, so IPOPT started exactly there stays put;
+:meth:`BoundProblem.warm_start` kicks those parameters by ~1e-2 (J changes by O(1e-4)), and the
+caller keeps the better of the smaller degree's optimum and the new one, so the reported J never
+goes up with n.
+
 Bounds. Every parameter lies in [-:data:`THETA_BOUND`, :data:`THETA_BOUND`], and r, s, beta
 (which enter squared) in [0, THETA_BOUND], which also removes their sign-flip redundancy.
 In the scaled coordinates a damper-like suspension has parameters of order one; 30 allows
