@@ -83,6 +83,14 @@ def test_pad_keeps_the_admittance(spec_from, spec_to):
     np.testing.assert_allclose(big.admittance(big.pad(x, spec_from)).response(OMEGA), y_from, rtol=1e-9)
 
 
+def test_damper_start_is_the_damper_in_every_spec():
+    c = 1200.0
+    ref = bound_problem(BoundSpec(0)).rms([np.sqrt(c / POINT.baseline_damping_Ns_per_m)])
+    for spec in (BoundSpec(0, active=True), BoundSpec(2), BoundSpec(2, "improper", True)):
+        p = bound_problem(spec)
+        assert p.rms(p.damper_start(c)).to_dict() == pytest.approx(ref.to_dict(), rel=1e-12)
+
+
 def test_pad_refuses_what_changes_the_class():
     p = bound_problem(BoundSpec(3))
     with pytest.raises(InputError):

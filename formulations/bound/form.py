@@ -125,7 +125,7 @@ def scaled_realisation(spec: BoundSpec, theta):
             A[i][k] = j
             A[k][i] = -j
     if spec.active:
-        B = [1.0] + [v[f"b{i + 1}"] for i in range(1, n)]
+        B = [1.0 if i == 0 else v[f"b{i + 1}"] for i in range(n)]
         C = [v[f"c{i + 1}"] for i in range(n)]
         D = v["d"]
     else:
