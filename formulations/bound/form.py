@@ -38,9 +38,11 @@ used to make ``R`` diagonal (its eigendecomposition). Every PSD matrix with diag
 (Schur complement: where r_i = 0 the i-th row of P must vanish, which it does). The free
 parameters are r, l (n each), s, G (n), the strictly lower part of J (n(n-1)/2) and beta for
 the improper branch: ``n(n-1)/2 + 3n + 1 (+1)``. What is left of the orthogonal group is
-discrete (permutations of the states, sign flips of r_i, of l and s, and of a state), plus
-rotations among states with equal r_i, a set of measure zero; IPOPT lands in one of the
-equivalent copies.
+discrete (permutations of the states and sign flips of a state, x_i -> -x_i, which flips g_i,
+l_i and row and column i of J), plus rotations among states with equal r_i, a set of measure
+zero; r, s and beta enter squared and are bounded below by 0 (:mod:`.problem`), which removes
+their sign flips. IPOPT lands in one of the equivalent copies; measured multi-starts that end
+at different J are different local optima, not copies.
 
 Active form (the price of passivity)
 ------------------------------------
