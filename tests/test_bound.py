@@ -53,16 +53,18 @@ def test_names_and_spec_errors():
         bound_problem(BoundSpec(2, "improper"), POINT.replace(coil=(0.1, 0.0)))
 
 
-def test_degree_zero_is_the_retuned_damper():
+@pytest.mark.parametrize("speed", [10.0, 20.0, 30.0])
+def test_degree_zero_is_the_retuned_damper(speed):
     from formulations.problems.retuned import best_damper
 
-    z = best_damper(POINT)
-    p = bound_problem(BoundSpec(0), POINT)
-    x = ipopt(p, p.damper_start(POINT.baseline_damping_Ns_per_m))
+    point = POINT.replace(speed_m_s=speed)
+    z = best_damper(point)
+    p = bound_problem(BoundSpec(0), point)
+    x = ipopt(p, p.damper_start(point.baseline_damping_Ns_per_m))
     J, g = p.objective_and_constraints(p.rms(x))
     assert np.all(g <= 1e-8)
     assert J == pytest.approx(z.J, rel=1e-6)
-    c = p.admittance(x).constant_S * POINT.motor_constant
+    c = p.admittance(x).constant_S * point.motor_constant
     assert c == pytest.approx(z.damping_Ns_per_m, rel=1e-5)
 
 

@@ -25,6 +25,12 @@ In the scaled coordinates a damper-like suspension has parameters of order one; 
 scaled poles up to r^2 = 900, i.e. 9000 rad/s, and gains up to ~1000 Y0, far outside the
 quarter car's band (0.5 .. 100 rad/s), while keeping IPOPT away from the infinite-parameter
 limits where the loop grows stiff (and leaves the vech solve's trusted band).
+
+Measured at 20 m/s (16 starts): passive optima sit on the lower bounds r_i = 0 and s = 0 (a
+rank-deficient dissipation matrix: few resistors), and from n = 5 some r_i or couplings reach 30
+(a pole near 9000 rad/s); active optima from n = 4 put many parameters at +-30 (fast, high-gain
+controllers with right-half-plane zeros), so there the value is the bound *within* this box,
+a few 1e-4 (passive) to ~1e-3 (active) in J from the box-free infimum judging by the spread.
 """
 from __future__ import annotations
 
@@ -45,6 +51,8 @@ from formulations.problems.table2 import CONSTRAINTS, table2_problem
 
 #: |theta| bound of every scaled parameter (see the module notes)
 THETA_BOUND = 30.0
+
+
 def _is_squared(name: str) -> bool:
     return name in ("s", "beta") or (name[0] == "r" and name[1:].isdigit())
 
