@@ -29,8 +29,10 @@ limits where the loop grows stiff (and leaves the vech solve's trusted band).
 Measured at 20 m/s (16 starts): passive optima sit on the lower bounds r_i = 0 and s = 0 (a
 rank-deficient dissipation matrix: few resistors), and from n = 5 some r_i or couplings reach 30
 (a pole near 9000 rad/s); active optima from n = 4 put many parameters at +-30 (fast, high-gain
-controllers with right-half-plane zeros), so there the value is the bound *within* this box,
-a few 1e-4 (passive) to ~1e-3 (active) in J from the box-free infimum judging by the spread.
+controllers with right-half-plane zeros), so there the value is the bound *within* this box.
+Widening it to 100 moved the best passive n = 5 optimum by 3e-5 in J (0.79903 -> 0.79900), but
+the active n = 4 one by 1.7e-3 (0.7714 -> 0.7701): the active infimum is not attained (ever
+faster, higher-gain controllers keep gaining a little), the passive one practically is.
 """
 from __future__ import annotations
 
