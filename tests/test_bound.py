@@ -270,3 +270,17 @@ def test_to_active_permutes_and_rescales_to_the_chart(zero_inputs):
     active = BoundSpec(2, active=True)
     y = full_response(active, bound_problem(active).pad(x, spec), POINT, OMEGA)
     np.testing.assert_allclose(y, full_response(spec, x, POINT, OMEGA), rtol=1e-12)
+
+
+def test_dissipation_and_minimum_phase():
+    p = bound_problem(BoundSpec(2))
+    # r = (1, 0), l = (0, 2), s = 0: R = diag(1, 0), P = 0, S = 4 -> singular values 4, 1, 0
+    x = dict(r1=1.0, l1=0.0, g1=0.3, r2=0.0, l2=2.0, g2=0.5, j21=1.0, s=0.0)
+    np.testing.assert_allclose(p.dissipation([x[k] for k in p.names]), [4.0, 1.0, 0.0], atol=1e-15)
+    assert p.admittance([x[k] for k in p.names]).minimum_phase
+    # active: Y = 1 * 0.5 * w0 Y0 / (s + w0) - 0.3 Y0 has its zero at s = +w0 (0.5/0.3 - 1) > 0
+    q = bound_problem(BoundSpec(1, active=True))
+    y = q.admittance([1.0, 0.5, -0.3])
+    assert not y.minimum_phase and y.zeros[0].real == pytest.approx(FREQUENCY_SCALE_RAD_S * (0.5 / 0.3 - 1))
+    with pytest.raises(InputError):
+        q.dissipation([1.0, 0.5, -0.3])

@@ -105,6 +105,12 @@ class OptimalAdmittance:
         """McMillan degree of the (minimal) Y."""
         return max(len(self.num), len(self.den)) - 1
 
+    @property
+    def minimum_phase(self) -> bool:
+        """No zero in the open right half-plane (every positive-real Y is minimum phase)."""
+        scale = max([1.0] + [abs(z) for z in self.zeros])
+        return all(z.real <= 1e-9 * scale for z in self.zeros)
+
     def response(self, omega_rad_s) -> np.ndarray:
         """Complex Y(j w) at the given angular frequencies, from the state space."""
         w = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
@@ -130,6 +136,7 @@ class OptimalAdmittance:
                 "poles": [[float(p.real), float(p.imag)] for p in self.poles],
                 "zeros": [[float(z.real), float(z.imag)] for z in self.zeros],
                 "improper_F": self.improper_F, "constant_S": self.constant_S, "degree": self.degree,
+                "minimum_phase": self.minimum_phase,
                 "state_space": self.state_space}
 
     @classmethod

@@ -137,6 +137,24 @@ class BoundProblem:
         """The network's electrical admittance Y(s) at x (before the coil and the motor constant), SI."""
         return admittance(self.spec, self._check(x), self.point)
 
+    def dissipation(self, x) -> np.ndarray:
+        """Singular values of the dissipation matrix [[R, P], [P^T, S]] = L L^T of a passive point.
+
+        Its numerical rank is the number of resistors a reactance-extraction synthesis of this
+        realisation needs (the lossless rest is a network of reactances and transformers); a
+        different KYP solution of the same Y may need fewer, so it is an upper bound.
+        """
+        if self.spec.active:
+            raise InputError("an active point has no dissipation matrix: it need not be passive")
+        v = dict(zip(self.names, self._check(x)))
+        n = self.spec.n_states
+        L = np.zeros((n + 1, n + 1))
+        for i in range(n):
+            L[i, i] = v[f"r{i + 1}"]
+            L[n, i] = v[f"l{i + 1}"]
+        L[n, n] = v["s"]
+        return np.linalg.svd(L @ L.T, compute_uv=False)
+
     def damper_start(self, damping_Ns_per_m: float) -> np.ndarray:
         """The point of this spec whose network is the damper c (Y = c / k_t k_e), other states decoupled."""
         c = float(damping_Ns_per_m)
