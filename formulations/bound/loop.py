@@ -54,7 +54,6 @@ from formulations.errors import InputError
 from formulations.model.circuit import NUMPY
 from formulations.model.netlist import Netlist
 from formulations.model.quartercar import QuarterCar
-from formulations.model.vehicle import Vehicle
 from formulations.operating_point import OperatingPoint
 
 #: the one-element netlist of the plant: a capacitor (an inerter k_t k_e C) across the terminals
