@@ -1,20 +1,11 @@
 """The atlas on Dask: one task per network, checkpointed per network, resumed after an interruption.
 
-Where the tasks run (``scheduler``):
-
-* ``None`` (default): a new ``distributed.LocalCluster`` of :data:`LOCAL_WORKERS` worker processes
-  with one thread each, closed afterwards;
-* ``"tcp://HOST:PORT"``: an existing cluster, left running (it may span machines: the workers
-  need the project installed, nothing else -- they return results and only this client writes);
-* ``"sync"``: in this process, no Dask (tests, debugging).
-
-Results are collected with ``distributed.as_completed`` and appended to ``OUT/atlas.jsonl`` as
-they arrive. If a worker dies mid-task the scheduler runs the task again elsewhere; its future
-still completes once, and the store writes a network at most once.
+Where the tasks run (``scheduler``: ``None`` for a local cluster, ``"tcp://HOST:PORT"``, ``"sync"``)
+is :class:`studies.cluster.TaskRunner`'s business. Results are appended to ``OUT/atlas.jsonl`` as
+they arrive; the store writes a network at most once, even when a task ran twice.
 """
 from __future__ import annotations
 
-import logging
 import time
 from pathlib import Path
 
@@ -24,6 +15,7 @@ from formulations.atlas import enumerate_networks
 from formulations.operating_point import OperatingPoint
 from formulations.problems.retuned import best_damper
 
+from ..cluster import LOCAL_WORKERS, TaskRunner
 from .families import families
 from .output import write_outputs
 from .record import result_key
@@ -31,7 +23,6 @@ from .result import AtlasResult
 from .solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, MAX_ITER, solve_network
 from .store import AtlasStore
 
-LOCAL_WORKERS = 2
 DEFAULT_OUT = "results/atlas"
 CORNERS = "kind-wise (all inductors, all capacitors and the resistor each on one bound)"
 
@@ -100,30 +91,9 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
 
 def _results(todo, args, scheduler, timing):
     """Yield each network's result as it finishes (any order)."""
-    if not todo:
-        return
-    if scheduler == "sync":
-        for net in todo:
-            yield solve_network(net, *args)
-        return
-    from distributed import Client, LocalCluster, as_completed  # heavy: only a distributed run needs it
-
-    t0 = time.perf_counter()
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=LOCAL_WORKERS, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
-    client = Client(cluster if cluster is not None else scheduler)
-    timing["cluster_startup_s"] = time.perf_counter() - t0
-    try:
-        futures = [client.submit(solve_network, net, *args, pure=False) for net in todo]
-        for fut in as_completed(futures):
-            yield fut.result()
-            fut.release()
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+    with TaskRunner(scheduler) as run:
+        yield from run.completed(solve_network, [(net, *args) for net in todo])
+        timing["cluster_startup_s"] = run.startup_s
 
 
 __all__ = ["DEFAULT_OUT", "LOCAL_WORKERS", "run_atlas"]

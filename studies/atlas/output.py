@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..markdown import table as _table
 from ..options import write_json
 from .families import family_of
 from .result import AtlasResult
@@ -51,12 +52,6 @@ def write_csv(result: AtlasResult, path) -> Path:
                         r.passivity.reason_code if r.passivity else "", r.in_trusted_band, r.n_solves, r.n_evals,
                         f"{r.wall_s:.3f}", r.infeasible_reason or ""])
     return Path(path)
-
-
-def _table(rows, header) -> list[str]:
-    # a "|" in a cell (a parallel connection) would end the cell, even inside a code span
-    cells = lambda r: "| " + " | ".join(str(c).replace("|", "\\|") for c in r) + " |"
-    return [cells(header), "|" + "---|" * len(header), *(cells(r) for r in rows)]
 
 
 def _best_by(result: AtlasResult, group) -> dict:

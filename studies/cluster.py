@@ -1,0 +1,86 @@
+"""Where the long studies' tasks run: one Dask client, opened on first use, for a whole run.
+
+``scheduler``:
+
+* ``None`` (default): a new ``distributed.LocalCluster`` of :data:`LOCAL_WORKERS` worker processes
+  with one thread each, closed afterwards;
+* ``"tcp://HOST:PORT"``: an existing cluster, left running (the workers need the project
+  installed, nothing else -- they return results and only this client writes);
+* ``"sync"``: in this process, no Dask (tests, debugging).
+
+Results come back with ``distributed.as_completed``, in the order they finish. If a worker dies
+mid-task the scheduler runs the task again elsewhere; its future still completes once.
+"""
+from __future__ import annotations
+
+import logging
+import time
+
+LOCAL_WORKERS = 2
+
+
+class TaskRunner:
+    """Run batches of independent calls on ``scheduler``; the cluster starts at the first non-empty
+    batch (a fully resumed run starts none) and closes with the runner.
+
+    Examples
+    --------
+    >>> with TaskRunner("sync") as run:
+    ...     sorted(run.completed(pow, [(2, 3), (3, 2)]))
+    [8, 9]
+    """
+
+    def __init__(self, scheduler: str | None = None):
+        self.scheduler = scheduler
+        self.startup_s = 0.0
+        self.used = False
+        self._client = self._cluster = None
+
+    @property
+    def label(self) -> str:
+        return self.scheduler or f"LocalCluster({LOCAL_WORKERS} workers)"
+
+    def _connect(self):
+        from distributed import Client, LocalCluster  # heavy: only a distributed run needs it
+
+        t0 = time.perf_counter()
+        if self.scheduler is None:
+            self._cluster = LocalCluster(n_workers=LOCAL_WORKERS, threads_per_worker=1, processes=True,
+                                         dashboard_address=None, silence_logs=logging.ERROR)
+        self._client = Client(self._cluster if self._cluster is not None else self.scheduler)
+        self.startup_s = time.perf_counter() - t0
+
+    def completed(self, fn, calls):
+        """Yield ``fn(*args)`` for each ``args`` in ``calls``, as each finishes (any order)."""
+        calls = list(calls)
+        if not calls:
+            return
+        self.used = True
+        if self.scheduler == "sync":
+            for args in calls:
+                yield fn(*args)
+            return
+        from distributed import as_completed
+
+        if self._client is None:
+            self._connect()
+        futures = [self._client.submit(fn, *args, pure=False) for args in calls]
+        for fut in as_completed(futures):
+            yield fut.result()
+            fut.release()
+
+    def close(self):
+        if self._client is not None:
+            self._client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+        self._client = self._cluster = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+__all__ = ["LOCAL_WORKERS", "TaskRunner"]
