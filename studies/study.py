@@ -27,6 +27,7 @@ from . import analyses as an
 from . import bench
 from . import table2 as t2
 from .atlas import run_atlas
+from .bound import run_bound
 from .options import dumps, jsonable
 from .pareto import all_fronts
 from .report import render
@@ -36,6 +37,9 @@ from .store import RunStore
 BENCH_SEEDS = {"quick": 1, "full": 3}
 PARETO_POINTS = {"quick": 12, "full": 30}
 ATLAS = {"quick": {"max_reactive": 3, "starts": 16}, "full": {"max_reactive": 4, "starts": 16}}
+#: the bound: largest degree, random starts per degree and branch, speeds (None: the study's own)
+BOUND = {"quick": {"max_degree": 3, "starts": 8, "speeds": None},
+         "full": {"max_degree": 6, "starts": 16, "speeds": (10.0, 20.0, 30.0)}}
 #: the element boxes the atlas is run in: the paper's, and a wide one to tell its artefacts apart
 ATLAS_BOXES = ("paper", "wide")
 
@@ -162,6 +166,19 @@ def section_atlas(s: Study) -> dict:
     return _relative(out, s.out)
 
 
+def section_bound(s: Study) -> dict:
+    cfg = BOUND[s.budget]
+    atlas = [a for a in (s.results.get("atlas") or {}).values() if isinstance(a, dict) and "networks" in a]
+    runs = []
+    for v in cfg["speeds"] or (s.point.speed_m_s,):
+        d = s.out / "bound" / f"{v:g}ms"
+        r = run_bound(max_degree=cfg["max_degree"], starts=cfg["starts"], point=s.point.replace(speed_m_s=v),
+                      out_dir=d, progress=s.progress, atlas=atlas)
+        runs.append({**jsonable(r), "files": {"png": [str(d / "bound.png"), str(d / "bound_response.png")],
+                                              "md": str(d / "bound.md")}})
+    return _relative({"runs": runs}, s.out)
+
+
 #: the sections in the order they run and the report follows
 SECTIONS = (
     ("calibration", section_calibration),
@@ -172,6 +189,7 @@ SECTIONS = (
     ("pareto", section_pareto),
     ("analyses", section_analyses),
     ("atlas", section_atlas),
+    ("bound", section_bound),
 )
 SECTION_NAMES = tuple(name for name, _ in SECTIONS)
 

@@ -1,0 +1,83 @@
+"""The typed result of one start of the bound search: a line of ``bound.jsonl``."""
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from formulations.bound import BoundSpec
+from formulations.h2.lyapunov import RMS
+from formulations.operating_point import OperatingPoint
+
+
+def spec_key(spec: BoundSpec) -> tuple:
+    return tuple(getattr(spec, f.name) for f in fields(BoundSpec))
+
+
+def digest(x) -> str:
+    """A short fingerprint of a start point (exact bits), so a warm start from another optimum is
+    another start.
+
+    >>> digest([0.0, 1.0]) == digest(np.array([0.0, 1.0])), len(digest([0.0]))
+    (True, 12)
+    """
+    return hashlib.sha1(np.ascontiguousarray(x, dtype=float).tobytes()).hexdigest()[:12]
+
+
+@dataclass(frozen=True)
+class StartResult:
+    """One start of one spec, solved by IPOPT and re-evaluated by the numpy path (SI).
+
+    ``x`` is the point kept: IPOPT's end point, or the start itself where that is feasible and at
+    least as good (``kept == "start"``; a warm start from a smaller degree's optimum then carries its
+    J up, so the bound never rises with the degree). ``J`` and ``rms`` are the numpy path's at ``x``
+    (``None`` where the loop is not stable); ``iterations`` and ``solve_s`` are IPOPT's, ``build_s``
+    the CasADi build this start paid (0 once the worker has built the spec's solver).
+    """
+
+    spec: BoundSpec
+    label: str
+    seed: int
+    point: OperatingPoint
+    max_iter: int
+    x0_digest: str
+    x: tuple[float, ...]
+    J: float | None
+    feasible: bool
+    violation: float | None
+    rms: RMS | None
+    kept: str
+    iterations: int
+    solve_s: float
+    build_s: float
+    status: str
+
+    def key(self) -> tuple:
+        return start_key(self.spec, self.label, self.seed, self.point, self.max_iter, self.x0_digest)
+
+    def to_dict(self) -> dict:
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        out["spec"] = self.spec.to_dict()
+        out["point"] = self.point.to_dict()
+        out["x"] = list(self.x)
+        out["rms"] = None if self.rms is None else self.rms.to_dict()
+        return out
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "StartResult":
+        known = {f.name: d[f.name] for f in fields(cls)}
+        known["spec"] = BoundSpec.from_dict(d["spec"])
+        known["point"] = OperatingPoint.from_dict(d["point"])
+        known["x"] = tuple(float(v) for v in d["x"])
+        known["rms"] = None if d["rms"] is None else RMS.from_dict(d["rms"])
+        return cls(**known)
+
+
+def start_key(spec: BoundSpec, label: str, seed: int, point: OperatingPoint, max_iter: int, x0_digest: str) -> tuple:
+    """Identity of a start in the store: spec, start label, seed, operating point, iteration limit and
+    the start point's fingerprint."""
+    return (spec_key(spec), str(label), int(seed), point.key(), int(max_iter), str(x0_digest))
+
+
+__all__ = ["StartResult", "digest", "spec_key", "start_key"]

@@ -1,0 +1,86 @@
+"""One start of the bound search (one Dask task): IPOPT from ``x0``, the end point re-evaluated.
+
+A worker builds each spec's CasADi problem and IPOPT solver once (:data:`_CACHE`, per process):
+the starts of one spec then pay only their solves.
+"""
+from __future__ import annotations
+
+import math
+import time
+from collections import OrderedDict
+
+import numpy as np
+
+from formulations.bound import BoundSpec, bound_problem
+from formulations.operating_point import OperatingPoint
+from solvers import get_solver
+
+from .problem import BoundSearch
+from .record import StartResult, digest, spec_key
+
+#: IPOPT iteration limit per start
+MAX_ITER = 300
+#: the problems a worker keeps built (specs of one run: at most 2 chains x 7 degrees x 2 branches)
+CACHE_SIZE = 32
+_CACHE: "OrderedDict[tuple, BoundSearch]" = OrderedDict()
+
+
+def search(spec: BoundSpec, point: OperatingPoint) -> BoundSearch:
+    """The spec's problem at ``point``, built once per process."""
+    key = (spec_key(spec), point.key())
+    if key in _CACHE:
+        _CACHE.move_to_end(key)
+        return _CACHE[key]
+    prob = BoundSearch(bound_problem(spec, point))
+    _CACHE[key] = prob
+    while len(_CACHE) > CACHE_SIZE:
+        _CACHE.popitem(last=False)
+    return prob
+
+
+def _better(a, b) -> bool:
+    """Evaluation ``a`` strictly better than ``b``: feasible beats infeasible, then lower J."""
+    if a.feasible != b.feasible:
+        return a.feasible
+    return a.feasible and a.f < b.f
+
+
+def solve_start(spec: BoundSpec, point: OperatingPoint, label: str, x0, seed: int = 0,
+                max_iter: int = MAX_ITER) -> StartResult:
+    """Solve one start of ``spec`` at ``point`` (runs in-process; one Dask task).
+
+    Parameters
+    ----------
+    spec, point
+        What is searched and where.
+    label
+        The start's name (``random3``, ``warm:proper2``, ``damper``, ..).
+    x0
+        Start point in the spec's parameters.
+    seed, max_iter
+        Recorded seed; IPOPT's iteration limit.
+
+    Returns
+    -------
+    StartResult
+    """
+    prob = search(spec, point)
+    x0 = np.asarray(x0, float)
+    res = get_solver("ipopt")(prob, x0=x0, budget=max_iter, seed=seed)
+    end, x = prob.evaluate(res.x), res.x
+    start = prob.evaluate(np.clip(x0, prob.lower, prob.upper))
+    kept = "ipopt"
+    if _better(start, end) or (start.feasible and end.feasible and start.f <= end.f):
+        end, x, kept = start, np.clip(x0, prob.lower, prob.upper), "start"
+    rms = prob.bound.rms(x) if end.ok else None
+    defined = rms is not None and math.isfinite(end.f)
+    build_s = float(res.info.get("build_s", 0.0))
+    return StartResult(
+        spec=spec, label=label, seed=int(seed), point=point, max_iter=int(max_iter), x0_digest=digest(x0),
+        x=tuple(float(v) for v in x), J=float(end.f) if defined else None, feasible=bool(end.feasible),
+        violation=end.violation if defined else None, rms=rms if defined else None, kept=kept,
+        iterations=int(res.info.get("iter_count", -1)), solve_s=max(res.wall_s - build_s, 0.0),
+        build_s=build_s, status=res.status)
+
+
+__all__ = ["MAX_ITER", "search", "solve_start"]
