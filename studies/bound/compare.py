@@ -18,6 +18,8 @@ from formulations.passivity import Admittance
 
 #: an atlas network "attains" the bound where its J is within this of the bound's, relative
 ATTAIN_RTOL = 1e-3
+#: an atlas network below the bound by more than this (relative) means the bound's search missed an optimum
+BELOW_RTOL = 1e-6
 #: a pole or zero is complex where |Im| exceeds this fraction of its magnitude
 COMPLEX_RTOL = 1e-9
 
@@ -86,8 +88,7 @@ def differences(bound: Structure, network: Structure) -> list[str]:
     if bound.finite_poles > network.finite_poles:
         out.append(f"{bound.finite_poles} finite poles against {network.finite_poles}")
     if bound.complex_pole_pairs > network.complex_pole_pairs:
-        out.append(f"{bound.complex_pole_pairs} complex pole pair(s) against {network.complex_pole_pairs} "
-                   "(a one-resistor network's lightly damped modes are limited)")
+        out.append(f"{bound.complex_pole_pairs} complex pole pair(s) against {network.complex_pole_pairs}")
     if bound.rhp_zeros > network.rhp_zeros:
         out.append(f"{bound.rhp_zeros} zero(s) in Re s > 0 (non-minimum phase) against {network.rhp_zeros}")
     if bound.complex_zero_pairs > network.complex_zero_pairs:
@@ -100,6 +101,15 @@ def differences(bound: Structure, network: Structure) -> list[str]:
                    f"{bound.rhp_zeros} zero(s) in Re s > 0): the bound differs in pole and zero positions, "
                    f"poles {_roots(bound.poles)} against {_roots(network.poles)}")
     return out
+
+
+def _at_bounds(net: dict) -> tuple[str, ...]:
+    """The network's elements that sit on a bound of its box at its optimum (from the atlas)."""
+    at = net.get("at_bounds") or {}
+    if not at:
+        return ()
+    return ("at the network's optimum " + ", ".join(f"{k} = {net['values'][k]:.3g}" for k in at)
+            + " sit on the box's " + "/".join(sorted(set(at.values()))) + " bound(s)",)
 
 
 def _roots(zs) -> str:
@@ -183,8 +193,13 @@ class Comparison:
     bound_structure: Structure | None
     network_structure: Structure | None
 
+    @property
+    def below(self) -> bool:
+        """The atlas network beats the bound: the bound's search missed an optimum."""
+        return self.gap is not None and self.gap < -BELOW_RTOL
+
     def to_dict(self) -> dict:
-        return {"n": self.n, "box": self.box, "bound_J": self.bound_J, "name": self.name, "netlist": self.netlist,
+        return {"n": self.n, "box": self.box, "below": self.below, "bound_J": self.bound_J, "name": self.name, "netlist": self.netlist,
                 "J": self.J, "n_reactive": self.n_reactive, "values": dict(self.values), "gap": self.gap,
                 "attains": self.attains, "differences": list(self.differences),
                 "bound_structure": None if self.bound_structure is None else self.bound_structure.to_dict(),
@@ -202,11 +217,11 @@ def compare(n: int, bound_J: float, bound_admittance, atlas: dict) -> Comparison
     gap = best["J"] / bound_J - 1
     attains = gap <= ATTAIN_RTOL
     ns = of_network(best["netlist"], best["values"])
-    diff = () if attains else tuple(differences(bs, ns))
+    diff = () if attains else tuple(differences(bs, ns)) + _at_bounds(best)
     return Comparison(n, box, bound_J, best["name"], best["netlist"], float(best["J"]), reactive(best),
                       dict(best["values"]), float(gap), bool(attains), diff, bs, ns)
 
 
-__all__ = ["ATTAIN_RTOL", "Comparison", "Structure", "atlas_box", "best_per_reactive", "best_with_at_most",
+__all__ = ["ATTAIN_RTOL", "BELOW_RTOL", "Comparison", "Structure", "atlas_box", "best_per_reactive", "best_with_at_most",
            "comparable", "compare", "differences", "load_atlas", "of_admittance", "of_network", "paper_nine",
            "structure"]

@@ -10,6 +10,8 @@ admittance of degree n. The starts of a spec are ``starts`` seeded random points
   admittance (proper -> proper, proper -> improper with b = 0, improper -> improper);
 * active: also the passive optimum of the same degree and branch.
 
+Starts explore at IPOPT's tolerance :data:`~studies.bound.solve.EXPLORE_TOL`; the best start of each spec is
+then polished at :data:`~studies.bound.solve.POLISH_TOL` before it warm-starts the next degree.
 A start whose own point is at least as good as IPOPT's end point keeps it
 (:func:`~studies.bound.solve.solve_start`), so J never rises with n and the active J never
 exceeds the passive J (up to the numpy path's rounding of equal admittances). Stage k runs the
@@ -33,7 +35,7 @@ from ..cluster import TaskRunner
 from . import compare as cmp
 from .record import digest, start_key
 from .result import BoundResult, DegreeBound
-from .solve import MAX_ITER, solve_start
+from .solve import MAX_ITER, POLISH, solve_start
 from .store import BoundStore, MemoryStore
 
 DEFAULT_OUT = "results/bound"
@@ -139,33 +141,41 @@ def run_bound(max_degree: int = DEFAULT_MAX_DEGREE, starts: int = DEFAULT_STARTS
     plan = _Plan(point, starts, seed, z0)
     chains = (False, True) if active else (False,)
     n_stages = max_degree + 1 + (1 if active else 0)
-    planned = sum(len(_branches(n)) * (starts + 2) for n in range(max_degree + 1)) * len(chains)
+    planned = sum(len(_branches(n)) * (starts + 3) for n in range(max_degree + 1)) * len(chains)
     bar = tqdm(total=planned, desc="bound", unit="start", disable=not progress, leave=False)
     runs: dict[tuple, list] = {}
-    n_solved = n_resumed = 0
+    counts = {"solved": 0, "resumed": 0}
+
+    def run_jobs(runner, jobs):
+        """Solve the jobs not stored yet, then file every job's result by chain and degree."""
+        todo = [j for j in jobs if j[3] not in store]
+        counts["resumed"] += len(jobs) - len(todo)
+        bar.update(len(jobs) - len(todo))
+        for res in runner.completed(solve_start, [(s, point, lab, x0, seed, max_iter) for s, lab, x0, _ in todo]):
+            store.add(res)
+            counts["solved"] += 1
+            bar.set_postfix_str(f"n={res.spec.degree} {res.spec.branch}{' active' if res.spec.active else ''}",
+                                refresh=False)
+            bar.update(1)
+        for spec, _, _, key in jobs:
+            rec = store.get(key)
+            runs.setdefault((spec.active, spec.degree), []).append(rec)
+            cur = plan.best.get((spec.active, spec.degree, spec.branch))
+            if rec.feasible and rec.J is not None and (cur is None or rec.J < cur.J):
+                plan.best[(spec.active, spec.degree, spec.branch)] = rec
+
+    def job(spec, label, x0):
+        return (spec, label, x0, start_key(spec, label, seed, point, max_iter, digest(x0)))
+
     with TaskRunner(scheduler) as runner:
         try:
             for stage in range(n_stages):
                 specs = [BoundSpec(n, b, a) for a in chains for n in ([stage] if not a else [stage - 1])
                          if 0 <= n <= max_degree for b in _branches(n)]
-                jobs = [(spec, label, x0, start_key(spec, label, seed, point, max_iter, digest(x0)))
-                        for spec in specs for label, x0 in plan.starts_of(spec)]
-                todo = [j for j in jobs if j[3] not in store]
-                n_resumed += len(jobs) - len(todo)
-                bar.update(len(jobs) - len(todo))
-                for res in runner.completed(solve_start, [(s, point, lab, x0, seed, max_iter)
-                                                          for s, lab, x0, _ in todo]):
-                    store.add(res)
-                    n_solved += 1
-                    bar.set_postfix_str(f"n={res.spec.degree} {res.spec.branch}{' active' if res.spec.active else ''}",
-                                        refresh=False)
-                    bar.update(1)
-                for spec, _, _, key in jobs:
-                    rec = store.get(key)
-                    runs.setdefault((spec.active, spec.degree), []).append(rec)
-                    cur = plan.best.get((spec.active, spec.degree, spec.branch))
-                    if rec.feasible and rec.J is not None and (cur is None or rec.J < cur.J):
-                        plan.best[(spec.active, spec.degree, spec.branch)] = rec
+                run_jobs(runner, [job(spec, label, x0) for spec in specs for label, x0 in plan.starts_of(spec)])
+                # each spec's best start polished at IPOPT's tight tolerance before it warm-starts the next degree
+                best = [(spec, plan.best.get((spec.active, spec.degree, spec.branch))) for spec in specs]
+                run_jobs(runner, [job(spec, POLISH, np.asarray(b.x, float)) for spec, b in best if b is not None])
         finally:
             bar.close()
         startup, label = runner.startup_s, (runner.label if runner.used else "none: every start resumed")
@@ -176,7 +186,7 @@ def run_bound(max_degree: int = DEFAULT_MAX_DEGREE, starts: int = DEFAULT_STARTS
         point=point, settings={"max_degree": int(max_degree), "starts": int(starts), "seed": int(seed),
                                "max_iter": int(max_iter), "active": bool(active)},
         z0_star=z0, degrees=degrees, active=act, comparisons=comparisons, atlas_best=atlas_best,
-        paper_nine=nine, atlas_notes=notes, n_solved=n_solved, n_resumed=n_resumed,
+        paper_nine=nine, atlas_notes=notes, n_solved=counts["solved"], n_resumed=counts["resumed"],
         wall_s=time.perf_counter() - t0, cluster_startup_s=startup, scheduler=label)
     if write and out_dir is not None:
         from .output import write_outputs  # matplotlib: only when files are written

@@ -116,7 +116,7 @@ def _atlas_lines(result: BoundResult) -> list[str]:
             if c.name is None:
                 what = "; ".join(c.differences)
             elif c.attains:
-                what = ("attains it: " if c.gap >= 0 else "**below the bound (the search missed this optimum)**: ") + \
+                what = ("**below the bound (its search missed this optimum)**: " if c.below else "attains it: ") + \
                     ", ".join(f"{k}={v:.4g}" for k, v in c.values.items())
             else:
                 what = "the bound's Y has " + "; ".join(c.differences)
@@ -133,17 +133,23 @@ def _atlas_lines(result: BoundResult) -> list[str]:
                        ["", "box", "network", "reactive", "J", "gap to the bound of that degree"])
         lines.append("")
     lines += ["### What a synthesis of the remaining optimum would need", ""]
+    open_degrees = 0
     for d in result.degrees:
-        cs = [c for c in result.comparisons if c.n == d.n and c.name is not None and not c.attains]
-        if not cs or d.admittance is None:
+        cs = [c for c in result.comparisons if c.n == d.n and c.name is not None]
+        if not cs or d.admittance is None or any(c.attains for c in cs):
             continue
-        st = cs[0].bound_structure
+        open_degrees += 1
+        closest = min(cs, key=lambda c: c.gap)
+        st = closest.bound_structure
         lines.append(
-            f"- n = {d.n}: Y of McMillan degree {st.degree} ({st.finite_poles} finite poles, "
-            f"{st.complex_pole_pairs} complex pole pair(s), {st.rhp_zeros} zero(s) in Re s > 0, "
-            f"b = {st.improper_F:.4g} F): at least {st.degree} reactive elements; "
-            + ("a Brune or Darlington synthesis (transformers) or a Bott-Duffin one (more resistors and reactances, "
-               "no transformers), since no one-resistor atlas network of that size reaches it."))
+            f"- n = {d.n}: the closest atlas network, `{closest.name}` ({closest.box} box), stays "
+            f"{100 * closest.gap:.3f} % above the bound. The bound's Y has McMillan degree {st.degree} "
+            f"({st.finite_poles} finite poles, {st.complex_pole_pairs} complex pole pair(s), {st.complex_zero_pairs} "
+            f"complex zero pair(s), {st.rhp_zeros} zero(s) in Re s > 0, b = {st.improper_F:.4g} F), so a circuit "
+            f"needs at least {st.degree} reactive elements; being positive real it has a Brune or Darlington "
+            "synthesis (with transformers) and a Bott-Duffin one (no transformers, more resistors and reactances).")
+    if not open_degrees:
+        lines.append("None: at every degree an atlas network attains the bound.")
     return lines
 
 
@@ -163,8 +169,8 @@ def plot(result: BoundResult, path) -> Path:
     if da:
         ax.plot([d.n for d in da], [d.J for d in da], "s--", color="C2", label="active (stable, degree n)")
     for (box, best), marker, color in zip(sorted(result.atlas_best.items()), ("^", "v", "D"), ("C1", "C4", "C5")):
-        ks = sorted(int(k) for k in best)
-        ax.plot(ks, [best[k]["J"] if k in best else best[str(k)]["J"] for k in ks], marker, color=color, ms=8,
+        ks = sorted(best)
+        ax.plot(ks, [best[k]["J"] for k in ks], marker, color=color, ms=8,
                 ls=":", label=f"atlas best, box {box}")
     for i, r in enumerate(r for r in result.paper_nine if r["J"] is not None):
         ax.plot([r["n_reactive"] + 0.1], [r["J"]], "k+", ms=8)

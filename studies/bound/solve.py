@@ -20,6 +20,13 @@ from .record import StartResult, digest, spec_key
 
 #: IPOPT iteration limit per start
 MAX_ITER = 300
+#: IPOPT's tolerance for the exploring starts, and for the polish of each spec's best start (label
+#: ``polish``). On four random starts of degree 6, 1e-6 took 30 % fewer iterations than 1e-8 and
+#: converged where 1e-8 ran out of iterations; the J it stops at differs by about 2e-6 (relative),
+#: which the polish at 1e-8 removes.
+EXPLORE_TOL = 1e-6
+POLISH_TOL = 1e-8
+POLISH = "polish"
 #: the problems a worker keeps built (specs of one run: at most 2 chains x 7 degrees x 2 branches)
 CACHE_SIZE = 32
 _CACHE: "OrderedDict[tuple, BoundSearch]" = OrderedDict()
@@ -54,7 +61,8 @@ def solve_start(spec: BoundSpec, point: OperatingPoint, label: str, x0, seed: in
     spec, point
         What is searched and where.
     label
-        The start's name (``random3``, ``warm:proper2``, ``damper``, ..).
+        The start's name (``random3``, ``warm:proper``, ``damper``, ..; ``polish`` solves at
+        :data:`POLISH_TOL`, the others at :data:`EXPLORE_TOL`).
     x0
         Start point in the spec's parameters.
     seed, max_iter
@@ -66,7 +74,8 @@ def solve_start(spec: BoundSpec, point: OperatingPoint, label: str, x0, seed: in
     """
     prob = search(spec, point)
     x0 = np.asarray(x0, float)
-    res = get_solver("ipopt")(prob, x0=x0, budget=max_iter, seed=seed)
+    tol = POLISH_TOL if label == POLISH else EXPLORE_TOL
+    res = get_solver("ipopt")(prob, x0=x0, budget=max_iter, seed=seed, tol=tol)
     end, x = prob.evaluate(res.x), res.x
     start = prob.evaluate(np.clip(x0, prob.lower, prob.upper))
     kept = "ipopt"
@@ -83,4 +92,4 @@ def solve_start(spec: BoundSpec, point: OperatingPoint, label: str, x0, seed: in
         build_s=build_s, status=res.status)
 
 
-__all__ = ["MAX_ITER", "search", "solve_start"]
+__all__ = ["EXPLORE_TOL", "MAX_ITER", "POLISH", "POLISH_TOL", "search", "solve_start"]
