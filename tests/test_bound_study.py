@@ -3,7 +3,7 @@ passive optimum positive real, resume recomputes nothing, the atlas comparison a
 structure against hand-derived values, the report's numbers are the result's. Small runs, in-process
 (``scheduler="sync"``); the Dask path is in test_bound_cli.py."""
 
-import math
+import functools
 
 import pytest
 
@@ -153,3 +153,18 @@ def test_bad_input_is_an_input_error(tmp_path):
     (tmp_path / "other.json").write_text('{"rows": []}')
     with pytest.raises(InputError):
         load_atlas(tmp_path / "other.json")
+
+
+def test_the_study_section_runs_the_bound_against_the_atlas_section(tmp_path, monkeypatch):
+    from studies import study
+    from studies.report import render
+
+    monkeypatch.setitem(study.BOUND, "quick", {"max_degree": 1, "starts": 1, "speeds": None})
+    monkeypatch.setattr(study, "run_bound", functools.partial(run_bound, scheduler="sync"))  # no Dask here
+    s = study.Study(tmp_path, "quick", POINT, False, {"atlas": {"wide": fake_atlas()}})
+    section = study.section_bound(s)
+    (run,) = section["runs"]
+    assert run["files"]["md"] == "bound/20ms/bound.md" and (tmp_path / run["files"]["md"]).exists()
+    assert {c["box"] for c in run["comparisons"]} == {"wide"}
+    report = render({"bound": jsonable(section)}, full=False)
+    assert "# Immittance bound" in report and f"{run['degrees'][1]['J']:.5f}" in report

@@ -6,9 +6,12 @@ n states; ``improper``: n-1 states and b*s); the active chain (``active=True``) 
 admittance of degree n. The starts of a spec are ``starts`` seeded random points plus warm starts:
 
 * passive, n = 0: the retuned damper Z0* (:meth:`BoundProblem.damper_start`);
-* n >= 1: every optimum of degree n-1 of the same chain padded into degree n with the same
-  admittance (proper -> proper, proper -> improper with b = 0, improper -> improper);
-* active: also the passive optimum of the same degree and branch.
+* n >= 1: the optima of degree n-1 of the same chain padded into degree n with the same
+  admittance (proper -> proper, proper -> improper with b = 0, improper -> improper): the best,
+  and the :data:`WARM_OPTIMA` best distinct local optima nudged;
+* active: also the passive optimum of the same degree and branch;
+* a nudge moves every parameter by about 5 %: at the exact pad the new state is a stationary
+  point of its own directions.
 
 Starts explore at IPOPT's tolerance :data:`~studies.bound.solve.EXPLORE_TOL`; the best start of each spec is
 then polished at :data:`~studies.bound.solve.POLISH_TOL` before it warm-starts the next degree.
@@ -42,6 +45,10 @@ DEFAULT_OUT = "results/bound"
 DEFAULT_MAX_DEGREE = 6
 DEFAULT_STARTS = 16
 DEFAULT_SEED = 0
+#: the distinct optima of degree n-1 (best first) that warm-start degree n
+WARM_OPTIMA = 3
+#: relative size of the nudge of a padded warm start (:meth:`_Plan._warm`)
+NUDGE = 0.05
 #: starts within this relative J of a degree's best "reached" it
 REACHED_RTOL = 1e-4
 
@@ -62,6 +69,7 @@ class _Plan:
     def __init__(self, point, starts, seed, z0):
         self.point, self.starts, self.seed, self.z0 = point, starts, seed, z0
         self.best: dict[tuple, object] = {}      # (active, n, branch) -> best feasible StartResult
+        self.found: dict[tuple, list] = {}       # (active, n, branch) -> every feasible StartResult
         self.problems: dict[BoundSpec, object] = {}
 
     def problem(self, spec):
@@ -69,11 +77,33 @@ class _Plan:
             self.problems[spec] = bound_problem(spec, self.point)
         return self.problems[spec]
 
+    def distinct(self, key) -> list:
+        """The feasible optima of ``key`` with distinct J (by more than :data:`REACHED_RTOL`), best
+        first, at most :data:`WARM_OPTIMA`."""
+        out = []
+        for r in sorted(self.found.get(key, ()), key=lambda r: r.J):
+            if all(abs(r.J - o.J) > REACHED_RTOL * abs(o.J) for o in out):
+                out.append(r)
+        return out[:WARM_OPTIMA]
+
     def _warm(self, prob, key, label):
-        src = self.best.get(key)
-        if src is None:
+        """The optima of ``key`` padded into ``prob`` (same admittance): the best exactly, and each of
+        the :meth:`distinct` optima nudged -- at the exact pad the new state is uncontrollable and
+        unobservable, a stationary point in its directions, from which IPOPT rarely moves."""
+        optima = self.distinct(key)
+        if not optima:
             return []
-        return [(label, np.asarray(prob.pad(np.asarray(src.x, float), src.spec), float))]
+        out = []
+        for i, src in enumerate(optima):
+            x = np.asarray(prob.pad(np.asarray(src.x, float), src.spec), float)
+            tag = label if i == 0 else f"{label}#{i + 1}"
+            if i == 0:
+                out.append((tag, x))
+            if prob.spec.n_states > src.spec.n_states or i > 0:
+                rng = np.random.default_rng([self.seed, *map(ord, tag), prob.spec.degree, int(prob.spec.active)])
+                nudged = x + NUDGE * (1 + np.abs(x)) * rng.standard_normal(x.size)
+                out.append((tag + "~", np.clip(nudged, prob.lower, prob.upper)))
+        return out
 
     def starts_of(self, spec: BoundSpec) -> list[tuple[str, np.ndarray]]:
         prob, n, a = self.problem(spec), spec.degree, spec.active
@@ -141,7 +171,7 @@ def run_bound(max_degree: int = DEFAULT_MAX_DEGREE, starts: int = DEFAULT_STARTS
     plan = _Plan(point, starts, seed, z0)
     chains = (False, True) if active else (False,)
     n_stages = max_degree + 1 + (1 if active else 0)
-    planned = sum(len(_branches(n)) * (starts + 3) for n in range(max_degree + 1)) * len(chains)
+    planned = sum(len(_branches(n)) * (starts + 9) for n in range(max_degree + 1)) * len(chains)
     bar = tqdm(total=planned, desc="bound", unit="start", disable=not progress, leave=False)
     runs: dict[tuple, list] = {}
     counts = {"solved": 0, "resumed": 0}
@@ -161,8 +191,10 @@ def run_bound(max_degree: int = DEFAULT_MAX_DEGREE, starts: int = DEFAULT_STARTS
             rec = store.get(key)
             runs.setdefault((spec.active, spec.degree), []).append(rec)
             cur = plan.best.get((spec.active, spec.degree, spec.branch))
-            if rec.feasible and rec.J is not None and (cur is None or rec.J < cur.J):
-                plan.best[(spec.active, spec.degree, spec.branch)] = rec
+            if rec.feasible and rec.J is not None:
+                plan.found.setdefault((spec.active, spec.degree, spec.branch), []).append(rec)
+                if cur is None or rec.J < cur.J:
+                    plan.best[(spec.active, spec.degree, spec.branch)] = rec
 
     def job(spec, label, x0):
         return (spec, label, x0, start_key(spec, label, seed, point, max_iter, digest(x0)))
