@@ -83,6 +83,14 @@ def test_pad_keeps_the_admittance(spec_from, spec_to):
     np.testing.assert_allclose(big.admittance(big.pad(x, spec_from)).response(OMEGA), y_from, rtol=1e-9)
 
 
+def test_damper_start_is_the_damper_in_every_spec():
+    c = 1200.0
+    ref = bound_problem(BoundSpec(0)).rms([np.sqrt(c / POINT.baseline_damping_Ns_per_m)])
+    for spec in (BoundSpec(0, active=True), BoundSpec(2), BoundSpec(2, "improper", True)):
+        p = bound_problem(spec)
+        assert p.rms(p.damper_start(c)).to_dict() == pytest.approx(ref.to_dict(), rel=1e-12)
+
+
 def test_pad_refuses_what_changes_the_class():
     p = bound_problem(BoundSpec(3))
     with pytest.raises(InputError):
@@ -165,7 +173,7 @@ def test_random_passive_points_are_positive_real():
 
 def test_active_admittance_with_negative_feedthrough_is_not_positive_real():
     p = bound_problem(BoundSpec(1, active=True))
-    y = p.admittance([1.0, 0.5, 0.5, -0.3])     # Y(inf) = -0.3 Y0 < 0
+    y = p.admittance([1.0, 0.5, -0.3])     # Y(inf) = -0.3 Y0 < 0
     assert not y.verdict().positive_real
 
 
@@ -198,7 +206,65 @@ def test_degree_one_warm_started_from_degree_zero_is_better():
 
 def test_unstable_loop_has_no_rms_and_problem_pickles():
     p = bound_problem(BoundSpec(1, active=True))
-    assert p.rms([1.0, 1.0, -50.0, 0.0]) is None     # positive feedback through the controller
+    assert p.rms([1.0, -50.0, 0.0]) is None     # positive feedback through the controller
     q = pickle.loads(pickle.dumps(p))
     assert q.names == p.names and q.spec == p.spec and q.point == p.point
     assert bound_problem(BoundSpec(0)).rms([0.0]) is None   # no damping at all: undamped loop
+
+
+def test_casadi_objective_is_nan_where_the_loop_is_not_hurwitz():
+    import casadi as ca
+
+    p = bound_problem(BoundSpec(1, active=True))
+    x, J, g = p.casadi_nlp()
+    f = ca.Function("f", [x], [J, g])
+    unstable = [1.0, -50.0, 0.0]
+    assert p.rms(unstable) is None
+    assert np.isnan(float(f(unstable)[0])) and np.all(np.isnan(np.array(f(unstable)[1])))
+    stable = p.random_start(np.random.default_rng(1))
+    assert np.isfinite(float(f(stable)[0]))
+
+
+def test_hurwitz_pivots_decide_stability_without_controllability():
+    import casadi as ca
+
+    from formulations.h2.graph import LyapunovH2
+
+    a = ca.SX.sym("a")
+    # x2 is uncontrollable from B; its rate is a: stable iff a < 0
+    A = ca.vertcat(ca.horzcat(-1.0, 0.0), ca.horzcat(0.0, a))
+    h = LyapunovH2(a, A, ca.DM([[1.0], [0.0]]), ca.DM([[1.0, 1.0]]), 1.0)
+    y = ca.MX.sym("y")
+    piv = ca.Function("piv", [y], [h.hurwitz_pivots(y)])
+    assert np.all(np.array(piv(-0.5)) > 0)
+    assert np.any(np.array(piv(0.5)) <= 0)
+
+
+def test_admittance_to_dict_is_json_and_round_trips_the_response():
+    import json
+
+    p = bound_problem(BoundSpec(3, "improper"))
+    y = p.admittance(p.random_start(np.random.default_rng(2)))
+    d = json.loads(json.dumps(y.to_dict()))
+    assert d["den"][0] == 1.0 and len(d["num"]) == len(d["den"]) + 1 and d["improper_F"] > 0
+    w = np.array([0.5, 5.0, 50.0])
+    poly = np.polyval(d["num"], 1j * w) / np.polyval(d["den"], 1j * w)
+    np.testing.assert_allclose(y.response(w), poly, rtol=1e-10)
+
+
+def test_spec_round_trips():
+    for spec in (BoundSpec(0), BoundSpec(4, "improper", True)):
+        assert BoundSpec.from_dict(spec.to_dict()) == spec
+
+
+@pytest.mark.parametrize("zero_inputs", [(0,), (0, 1)])
+def test_to_active_permutes_and_rescales_to_the_chart(zero_inputs):
+    # B_i = g_i - r_i l_i = 0 for the listed states: the chart b_1 = 1 needs a permutation (or C = 0)
+    spec = BoundSpec(2)
+    x = bound_problem(spec).random_start(np.random.default_rng(4))
+    names = parameter_names(spec)
+    for i in zero_inputs:
+        x[names.index(f"g{i + 1}")] = x[names.index(f"r{i + 1}")] * x[names.index(f"l{i + 1}")]
+    active = BoundSpec(2, active=True)
+    y = full_response(active, bound_problem(active).pad(x, spec), POINT, OMEGA)
+    np.testing.assert_allclose(y, full_response(spec, x, POINT, OMEGA), rtol=1e-12)

@@ -10,6 +10,15 @@ closed loop is :func:`.loop.closed_loop`; its CasADi graph (the vech-Lyapunov H2
 the refined numpy path (:func:`formulations.h2.lyapunov.rms_from_state_space`), which also
 decides stability: an unstable or numerically undamped loop has no RMS, never a number.
 
+The operating point's element box plays no part (the search is over admittances, not element
+values); it matters only to the atlas networks a bound is compared with.
+
+Warm starts. A point padded from a smaller degree (:meth:`BoundProblem.pad`) has the same J but
+is a stationary point in the new state's parameters, so IPOPT started exactly there stays put;
+:meth:`BoundProblem.warm_start` kicks those parameters by ~1e-2 (J changes by O(1e-4)), and the
+caller keeps the better of the smaller degree's optimum and the new one, so the reported J never
+goes up with n.
+
 Bounds. Every parameter lies in [-:data:`THETA_BOUND`, :data:`THETA_BOUND`], and r, s, beta
 (which enter squared) in [0, THETA_BOUND], which also removes their sign-flip redundancy.
 In the scaled coordinates a damper-like suspension has parameters of order one; 30 allows
@@ -107,7 +116,9 @@ class BoundProblem:
     def casadi_nlp(self):
         """``(x, J, g)``: an MX column (dim x 1), J = DTL/DTL_pas, g (3,) as in Table 2.
 
-        Only meaningful where the loop is stable (check optima with :meth:`rms`).
+        J and g are NaN where the closed loop is not Hurwitz (an in-graph Lyapunov test,
+        :meth:`formulations.h2.graph.LyapunovH2.hurwitz_pivots`); re-evaluate optima with :meth:`rms`,
+        which also rejects loops too lightly damped to resolve.
         """
         return _nlp(self.spec, self.point)
 
@@ -167,7 +178,11 @@ def _nlp(spec: BoundSpec, point: OperatingPoint):
 
     h2 = _h2(spec, point)
     x = ca.MX.sym("x", h2.n_params)
-    rms = ca.sqrt(h2.variances(x))
+    # NaN (a failed evaluation: IPOPT cuts the step back) where the loop is not Hurwitz: there the
+    # vech solve returns a finite but meaningless number that would steer IPOPT into the unstable
+    # region (the active form can leave the stable set; the value's derivatives are unaffected)
+    stable = ca.mmin(h2.hurwitz_pivots(x)) > 0
+    rms = ca.sqrt(h2.variances(x)) + ca.if_else(stable, 0.0, np.nan)
     base = table2_problem(None, point).baseline()
     ratios = [rms[i] / base[k] for i, k in enumerate(OUTPUTS)]
     g = ca.vertcat(*[ratios[OUTPUTS.index(k)] - 1.0 for k in CONSTRAINTS])
