@@ -172,16 +172,20 @@ def plot(result: BoundResult, path) -> Path:
         ks = sorted(best)
         ax.plot(ks, [best[k]["J"] for k in ks], marker, color=color, ms=8,
                 ls=":", label=f"atlas best, box {box}")
-    for i, r in enumerate(r for r in result.paper_nine if r["J"] is not None):
-        ax.plot([r["n_reactive"] + 0.1], [r["J"]], "k+", ms=8)
-        ax.annotate(f"{r['name']} ({r['box']})", (r["n_reactive"] + 0.1, r["J"]), xytext=(8, 6 * (i % 5) - 12),
-                    textcoords="offset points", fontsize=6)
+    for (box, marker) in zip(sorted({r["box"] for r in result.paper_nine}), ("+", "x", "1")):
+        nine = sorted((r for r in result.paper_nine if r["box"] == box and r["J"] is not None), key=lambda r: r["J"])
+        if nine:
+            ax.plot([r["n_reactive"] + 0.12 for r in nine], [r["J"] for r in nine], marker, color="k", ms=8, ls="",
+                    label=f"paper's nine, box {box} ({len(nine)} feasible)")
+            # the best of them named: the nine share K = 4 and often one J
+            ax.annotate(nine[0]["name"], (nine[0]["n_reactive"] + 0.12, nine[0]["J"]), xytext=(6, -10),
+                        textcoords="offset points", fontsize=7)
     ax.axhline(result.z0_star.J, color="C3", ls="--", lw=1, label=f"Z0* J = {result.z0_star.J:.4f}")
     ax.set_xlabel("McMillan degree n / number of reactive elements")
     ax.set_ylabel("J = DTL / DTL_pas")
     ax.set_xticks(range(0, int(result.settings["max_degree"]) + 1))
     ax.set_title(f"Immittance bound at {result.point.speed_m_s:g} m/s", fontsize=10)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="center", bbox_to_anchor=(0.42, 0.62))  # the empty middle, clear of the nine
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     return Path(path)
