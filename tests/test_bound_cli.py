@@ -8,6 +8,7 @@ import pytest
 from formulations.operating_point import OperatingPoint
 from studies.bound import run_bound
 from studies.cli import main
+from test_atlas_dask import cluster  # noqa: F401 -- a fixture: a scheduler and two workers of the dask tools
 
 DEGREE_KEYS = {"n", "J", "rms", "admittance", "positive_real", "best_network", "gap"}
 ACTIVE_KEYS = {"n", "J", "rms", "admittance"}
@@ -75,3 +76,15 @@ def test_a_local_cluster_gives_the_in_process_results(tmp_path):
     assert local.scheduler.startswith("LocalCluster") and local.n_solved == sync.n_solved
     assert [d.J for d in local.degrees + local.active] == pytest.approx([d.J for d in sync.degrees + sync.active],
                                                                          rel=1e-12)
+
+
+@pytest.mark.dask
+@pytest.mark.slow
+def test_a_real_dask_cluster_gives_the_in_process_results(tmp_path, cluster):
+    """On a scheduler and two workers started with the ``dask`` tools (the fixture of test_atlas_dask.py)."""
+    address, _ = cluster
+    kw = dict(max_degree=1, starts=2, active=False, progress=False)
+    remote = run_bound(scheduler=address, out_dir=tmp_path / "remote", **kw)
+    sync = run_bound(scheduler="sync", out_dir=tmp_path / "sync", **kw)
+    assert remote.scheduler == address and remote.n_solved == sync.n_solved
+    assert [d.J for d in remote.degrees] == pytest.approx([d.J for d in sync.degrees], rel=1e-12)
