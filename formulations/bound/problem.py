@@ -25,6 +25,14 @@ In the scaled coordinates a damper-like suspension has parameters of order one; 
 scaled poles up to r^2 = 900, i.e. 9000 rad/s, and gains up to ~1000 Y0, far outside the
 quarter car's band (0.5 .. 100 rad/s), while keeping IPOPT away from the infinite-parameter
 limits where the loop grows stiff (and leaves the vech solve's trusted band).
+
+Measured at 20 m/s (16 starts): passive optima sit on the lower bounds r_i = 0 and s = 0 (a
+rank-deficient dissipation matrix: few resistors), and from n = 5 some r_i or couplings reach 30
+(a pole near 9000 rad/s); active optima from n = 4 put many parameters at +-30 (fast, high-gain
+controllers with right-half-plane zeros), so there the value is the bound *within* this box.
+Widening it to 100 moved the best passive n = 5 optimum by 3e-5 in J (0.79903 -> 0.79900), but
+the active n = 4 one by 1.7e-3 (0.7714 -> 0.7701): the active infimum is not attained (ever
+faster, higher-gain controllers keep gaining a little), the passive one practically is.
 """
 from __future__ import annotations
 
@@ -45,6 +53,8 @@ from formulations.problems.table2 import CONSTRAINTS, table2_problem
 
 #: |theta| bound of every scaled parameter (see the module notes)
 THETA_BOUND = 30.0
+
+
 def _is_squared(name: str) -> bool:
     return name in ("s", "beta") or (name[0] == "r" and name[1:].isdigit())
 
@@ -126,6 +136,24 @@ class BoundProblem:
     def admittance(self, x) -> OptimalAdmittance:
         """The network's electrical admittance Y(s) at x (before the coil and the motor constant), SI."""
         return admittance(self.spec, self._check(x), self.point)
+
+    def dissipation(self, x) -> np.ndarray:
+        """Singular values of the dissipation matrix [[R, P], [P^T, S]] = L L^T of a passive point.
+
+        Its numerical rank is the number of resistors a reactance-extraction synthesis of this
+        realisation needs (the lossless rest is a network of reactances and transformers); a
+        different KYP solution of the same Y may need fewer, so it is an upper bound.
+        """
+        if self.spec.active:
+            raise InputError("an active point has no dissipation matrix: it need not be passive")
+        v = dict(zip(self.names, self._check(x)))
+        n = self.spec.n_states
+        L = np.zeros((n + 1, n + 1))
+        for i in range(n):
+            L[i, i] = v[f"r{i + 1}"]
+            L[n, i] = v[f"l{i + 1}"]
+        L[n, n] = v["s"]
+        return np.linalg.svd(L @ L.T, compute_uv=False)
 
     def damper_start(self, damping_Ns_per_m: float) -> np.ndarray:
         """The point of this spec whose network is the damper c (Y = c / k_t k_e), other states decoupled."""
