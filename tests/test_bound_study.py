@@ -62,6 +62,7 @@ def test_degree_zero_is_the_retuned_damper(small):
     # Y is the constant k/c... of that damper: the admittance seen through the motor constant
     y = r.degrees[0].admittance
     assert len(y.den) == 1 and y.num[-1] * POINT.motor_constant == pytest.approx(z.damping_Ns_per_m, rel=1e-4)
+    assert r.degrees[0].resistors == 1  # a damper is one resistor
 
 
 def test_every_passive_optimum_is_positive_real_and_feasible(small):

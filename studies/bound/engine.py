@@ -49,6 +49,8 @@ DEFAULT_SEED = 0
 WARM_OPTIMA = 3
 #: relative size of the nudge of a padded warm start (:meth:`_Plan._warm`)
 NUDGE = 0.05
+#: singular values of the dissipation matrix above this fraction of the largest count as resistors
+RANK_RTOL = 1e-6
 #: starts within this relative J of a degree's best "reached" it
 REACHED_RTOL = 1e-4
 
@@ -243,9 +245,13 @@ def _degree(recs: list, n: int, active: bool, plan: _Plan) -> DegreeBound:
     adm = plan.problem(best.spec).admittance(np.asarray(best.x, float))
     verdict = adm.verdict()
     reached = sum(abs(r.J - best.J) <= REACHED_RTOL * abs(best.J) for r in ok)
+    resistors = None
+    if not active:
+        sv = np.asarray(plan.problem(best.spec).dissipation(np.asarray(best.x, float)), float)
+        resistors = int(np.sum(sv > RANK_RTOL * sv.max())) if sv.size and sv.max() > 0 else 0
     return DegreeBound(n, active, best.J, best.rms, best.spec.branch, best.label, best.kept, best.x, adm,
                        bool(verdict.positive_real), verdict.reason, int(reached), len(recs), len(ok), branch_J,
-                       iters, solve_s, build_s)
+                       iters, solve_s, build_s, resistors)
 
 
 def _compare(degrees, atlases, point):

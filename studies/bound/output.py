@@ -146,8 +146,11 @@ def _atlas_lines(result: BoundResult) -> list[str]:
             f"{100 * closest.gap:.3f} % above the bound. The bound's Y has McMillan degree {st.degree} "
             f"({st.finite_poles} finite poles, {st.complex_pole_pairs} complex pole pair(s), {st.complex_zero_pairs} "
             f"complex zero pair(s), {st.rhp_zeros} zero(s) in Re s > 0, b = {st.improper_F:.4g} F), so a circuit "
-            f"needs at least {st.degree} reactive elements; being positive real it has a Brune or Darlington "
-            "synthesis (with transformers) and a Bott-Duffin one (no transformers, more resistors and reactances).")
+            f"needs at least {st.degree} reactive elements; the realisation found dissipates through "
+            f"{d.resistors} resistor(s) (rank of its dissipation matrix; the atlas has one), which a reactance-extraction "
+            "synthesis with transformers realises; being positive real, Y also has a Brune or Darlington synthesis "
+            "(transformers, one resistor for Darlington) and a Bott-Duffin one (no transformers, more resistors and "
+            "reactances).")
     if not open_degrees:
         lines.append("None: at every degree an atlas network attains the bound.")
     return lines

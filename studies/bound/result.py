@@ -21,7 +21,9 @@ class DegreeBound:
     (``None`` where no start is feasible); ``branch`` is the branch that won and ``branch_J`` the
     best of each; ``reached`` counts the starts within :data:`~studies.bound.engine.REACHED_RTOL`
     of ``J``. ``positive_real`` is the project's verdict on the admittance (KYP LMI, exact test and
-    sweep, independent of the parameterisation). ``iterations`` and ``solve_s`` hold each solve's
+    sweep, independent of the parameterisation). ``resistors`` (passive only) is the rank of the
+    realisation's dissipation matrix, the resistors a reactance-extraction synthesis of it needs (an
+    upper bound: a padded state counts, another KYP solution may need fewer). ``iterations`` and ``solve_s`` hold each solve's
     IPOPT iterations and wall time (the CasADi builds are in ``build_s``).
     """
 
@@ -43,6 +45,7 @@ class DegreeBound:
     iterations: tuple[int, ...]
     solve_s: tuple[float, ...]
     build_s: float
+    resistors: int | None = None
 
     def solves(self) -> dict:
         it, w = np.asarray(self.iterations, float), np.asarray(self.solve_s, float)
@@ -58,7 +61,7 @@ class DegreeBound:
                 "x": None if self.x is None else list(self.x),
                 "admittance": None if self.admittance is None else self.admittance.to_dict(),
                 "positive_real": self.positive_real, "verdict_reason": self.verdict_reason,
-                "reached": self.reached, "n_starts": self.n_starts, "n_feasible": self.n_feasible,
+                "resistors": self.resistors, "reached": self.reached, "n_starts": self.n_starts, "n_feasible": self.n_feasible,
                 "branch_J": dict(self.branch_J), "iterations": list(self.iterations),
                 "solve_s": list(self.solve_s), **self.solves()}
 
