@@ -12,6 +12,10 @@ imports nothing heavy, and neither does ``import formulations.errors``, which ev
   comfort-tyre load trade-off: :func:`pareto_problem` -> :class:`ParetoProblem` (put them behind
   a solver with :class:`studies.SuspensionProblem` and :class:`studies.ScalarisedProblem`);
 * positive-real verdicts: :func:`check_coefficients`, :func:`check_netlist` -> :class:`Verdict`;
+* the immittance bound (the best positive-real admittance of each McMillan degree, the Table 2
+  problem over all passive networks of that many reactive elements): :class:`BoundSpec`,
+  :func:`bound_problem` -> :class:`BoundProblem`, its optima as :class:`OptimalAdmittance`
+  (solve it with :func:`studies.run_bound`);
 * a design judged again (numpy RMS, Table 2 constraints, verdict): :func:`recheck` -> :class:`Recheck`;
 * errors: :class:`HmdvError` > :class:`InputError` (bad input; :class:`NetlistError` for
   networks and element values) and :class:`NotStable` (no finite RMS).
@@ -60,8 +64,11 @@ _EXPORTS = {
     "Verdict": "formulations.passivity.verdict",
     "check_coefficients": "formulations.passivity.verdict",
     "check_netlist": "formulations.passivity.verdict",
-    # issue 11 (the bound): add its public names here, e.g.
-    # "Bound": "formulations.bound", "bound": "formulations.bound",
+    # the immittance bound: the best positive-real admittance of each degree
+    "BoundSpec": "formulations.bound.spec",
+    "BoundProblem": "formulations.bound.problem",
+    "bound_problem": "formulations.bound.problem",
+    "OptimalAdmittance": "formulations.bound.admittance",
 }
 
 __all__ = list(_EXPORTS)
@@ -89,6 +96,9 @@ if TYPE_CHECKING:   # for type checkers and IDEs; at run time the names load laz
     from formulations.operating_point import OperatingPoint
     from formulations.paper.presets import PRESETS
     from formulations.passivity.verdict import Verdict, check_coefficients, check_netlist
+    from formulations.bound.admittance import OptimalAdmittance
+    from formulations.bound.problem import BoundProblem, bound_problem
+    from formulations.bound.spec import BoundSpec
     from formulations.problems.pareto import ParetoProblem, pareto_problem
     from formulations.problems.table2 import Table2, table2_problem
     from formulations.evaluation import Recheck, evaluate_at, recheck, suspension

@@ -8,7 +8,8 @@ nothing heavy; the ``hmdv`` tool starts fast):
   problem of :func:`formulations.table2_problem`) and :class:`ScalarisedProblem` (a scalarised
   :func:`formulations.pareto_problem`, e.g. ``.epsilon(eps_BA)``);
 * Pareto fronts: :func:`run_fronts` -> :class:`FrontSet`, and :func:`plot_fronts` to draw them;
-* the topology atlas on Dask: :func:`run_atlas` -> :class:`AtlasResult`.
+* the topology atlas on Dask: :func:`run_atlas` -> :class:`AtlasResult`;
+* the immittance bound on Dask: :func:`run_bound` -> :class:`BoundResult`.
 
 Every result is a frozen dataclass with ``to_dict()``. Bad input raises the project's own
 errors: :class:`formulations.InputError` (and its :class:`~formulations.NetlistError`), and
@@ -41,8 +42,8 @@ _EXPORTS = {
     "plot_fronts": "studies.api",
     "run_atlas": "studies.atlas.engine",
     "AtlasResult": "studies.atlas.result",
-    # issue 11 (the bound), for the lead to add once studies/bound exists, e.g.
-    # "run_bound": "studies.bound", "BoundResult": "studies.bound",
+    "run_bound": "studies.bound.engine",
+    "BoundResult": "studies.bound.result",
 }
 
 __all__ = list(_EXPORTS)
@@ -66,6 +67,8 @@ if TYPE_CHECKING:   # for type checkers and IDEs; at run time the names load laz
     from studies.api import optimize, plot_fronts
     from studies.atlas.engine import run_atlas
     from studies.atlas.result import AtlasResult
+    from studies.bound.engine import run_bound
+    from studies.bound.result import BoundResult
     from studies.pareto.adapter import ScalarisedProblem
     from studies.pareto.results import FrontSet
     from studies.pareto.run import run_fronts

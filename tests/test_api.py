@@ -152,3 +152,12 @@ def test_other_bad_input_through_the_api(tmp_path):
         formulations.check_coefficients([0], [1, 2])
     with pytest.raises(InputError):
         OperatingPoint.at(speed_m_s=-1)
+
+
+def test_bad_input_to_the_bound_is_an_input_error(tmp_path):
+    with pytest.raises(InputError, match="max_degree"):
+        studies.run_bound(max_degree=-1, out_dir=None)
+    with pytest.raises(InputError, match="starts"):
+        studies.run_bound(starts=1.5, out_dir=None)
+    with pytest.raises(InputError):
+        formulations.BoundSpec(-2)

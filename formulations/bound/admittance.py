@@ -90,6 +90,14 @@ class OptimalAdmittance:
         The constant term of the polynomial part of Y (Y(inf) if proper), siemens.
     state_space : dict
         ``{"A", "B", "C", "D", "b"}`` of Y, SI, as lists (``y = C x + D v + b v'``).
+
+    Examples
+    --------
+    >>> from formulations.bound import BoundSpec, bound_problem
+    >>> p = bound_problem(BoundSpec(0))
+    >>> y = p.admittance(p.damper_start(860.6))     # the baseline damper, 860.6 / (k_t k_e) siemens
+    >>> round(y.constant_S, 2), y.degree, y.verdict().positive_real
+    (878.07, 0, True)
     """
 
     num: tuple[float, ...]

@@ -62,6 +62,19 @@ def _is_squared(name: str) -> bool:
 class BoundProblem:
     """One bound search: a spec at an operating point (picklable; CasADi objects built lazily).
 
+    Parameters
+    ----------
+    spec : BoundSpec
+        Degree, branch, passive or active.
+    point : OperatingPoint
+        Vehicle (motor constant, coil), road and baseline damper; the element box plays no part.
+
+    Raises
+    ------
+    formulations.InputError
+        ``spec`` is not a :class:`BoundSpec`, or the spec does not exist at this motor (the
+        improper branch with a coil resistance but no coil inductance).
+
     Examples
     --------
     >>> p = bound_problem(BoundSpec(0), OperatingPoint.at())
@@ -185,7 +198,24 @@ class BoundProblem:
 
 
 def bound_problem(spec: BoundSpec, point: OperatingPoint | None = None) -> BoundProblem:
-    """The bound problem of ``spec`` at ``point`` (default :meth:`OperatingPoint.at`)."""
+    """The bound problem of ``spec`` at ``point`` (default :meth:`OperatingPoint.at`).
+
+    Parameters
+    ----------
+    spec : BoundSpec
+        The search space.
+    point : OperatingPoint, optional
+        The operating point; default :meth:`OperatingPoint.at`.
+
+    Returns
+    -------
+    BoundProblem
+
+    Examples
+    --------
+    >>> bound_problem(BoundSpec(1)).names
+    ('r1', 'l1', 'g1', 's')
+    """
     return BoundProblem(spec, point if point is not None else OperatingPoint.at())
 
 

@@ -16,6 +16,21 @@ FREQUENCY_SCALE_RAD_S = 10.0
 class BoundSpec:
     """One search space: admittances of McMillan degree at most ``degree``.
 
+    Parameters
+    ----------
+    degree : int
+        McMillan degree bound n >= 0.
+    branch : {"proper", "improper"}
+        ``"proper"``: n finite states, no pole at infinity; ``"improper"``: n - 1 finite states
+        plus ``b*s`` with b >= 0 (a capacitor across the terminals); needs n >= 1.
+    active : bool
+        Drop positive-realness: any stable admittance (the price of passivity).
+
+    Raises
+    ------
+    formulations.InputError
+        A negative or non-integer degree, an unknown branch, or the improper branch at degree 0.
+
     Examples
     --------
     >>> BoundSpec(3, "improper").n_states

@@ -135,33 +135,46 @@ def run_bound(max_degree: int = DEFAULT_MAX_DEGREE, starts: int = DEFAULT_STARTS
 
     Parameters
     ----------
-    max_degree
+    max_degree : int
         Largest McMillan degree n.
-    starts, seed, max_iter
-        Random starts per (degree, branch) besides the warm starts, their seed, IPOPT's
-        iteration limit per start.
-    point
+    starts : int
+        Random starts per (degree, branch) besides the warm starts.
+    point : OperatingPoint, optional
         Operating point (default :meth:`OperatingPoint.at`); its coil, motor constant, speed ..
         all enter the problem.
-    active
+    active : bool
         Also the active chain (the price of passivity).
-    scheduler
+    scheduler : str, optional
         ``None`` (a local cluster), ``"tcp://HOST:PORT"`` or ``"sync"`` (:mod:`studies.cluster`).
-    out_dir
+    out_dir : path, optional
         Checkpoint ``bound.jsonl`` and, with ``write``, ``bound.md``, ``.json``, ``.png`` and
         ``bound_response.png``; ``None`` keeps nothing (no resume).
-    atlas
+    progress : bool
+        Show a tqdm bar.
+    seed : int
+        Seed of the random starts.
+    max_iter : int
+        IPOPT's iteration limit per start.
+    atlas : sequence, optional
         ``atlas.json`` paths or atlas dicts (:meth:`AtlasResult.to_dict`), e.g. the paper and the
         wide box; those at this operating point are compared degree by degree.
+    write : bool
+        Write the output files into ``out_dir``.
 
     Returns
     -------
     BoundResult
 
+    Raises
+    ------
+    formulations.InputError
+        ``max_degree``, ``starts`` or ``max_iter`` not a non-negative (positive) integer, or an
+        unreadable atlas file.
+
     Examples
     --------
-    >>> r = run_bound(max_degree=1, starts=1, active=False, scheduler="sync", out_dir=None)  # doctest: +SKIP
-    >>> r.degrees[1].J <= r.degrees[0].J  # doctest: +SKIP
+    >>> r = run_bound(max_degree=1, starts=1, active=False, scheduler="sync", out_dir=None)
+    >>> r.degrees[1].J <= r.degrees[0].J
     True
     """
     t0 = time.perf_counter()

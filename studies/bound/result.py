@@ -73,6 +73,31 @@ class BoundResult:
     ``comparisons`` holds one :class:`Comparison` per degree and atlas box given (at this operating
     point); ``paper_nine`` the paper's presets at their Table 2 optimum per box (from the atlas);
     ``atlas_notes`` what was given but not compared (another operating point).
+
+    Attributes
+    ----------
+    point : OperatingPoint
+    settings : dict
+        Starts, seed, iteration limit, maximum degree, whether the active chain ran.
+    z0_star : RetunedDamper
+    degrees, active : tuple of DegreeBound
+        The passive bound and the active curve, one per degree.
+    comparisons : tuple of Comparison
+    atlas_best : dict
+        ``{box: {K: {name, J}}}``.
+    paper_nine : tuple of dict
+    atlas_notes : tuple of str
+    n_solved, n_resumed : int
+        IPOPT solves run now and read back from the checkpoint.
+    wall_s, cluster_startup_s : float
+    scheduler : str
+
+    Examples
+    --------
+    >>> from studies.bound.engine import run_bound
+    >>> r = run_bound(max_degree=0, starts=1, active=False, scheduler="sync", out_dir=None)
+    >>> round(r.degrees[0].J, 6) == round(r.z0_star.J, 6)
+    True
     """
 
     point: OperatingPoint
