@@ -17,6 +17,8 @@ import logging
 import time
 
 LOCAL_WORKERS = 2
+#: seconds the client and a local cluster get to close after an interruption
+INTERRUPT_CLOSE_S = 3
 
 
 class TaskRunner:
@@ -65,22 +67,29 @@ class TaskRunner:
         if self._client is None:
             self._connect()
         futures = [self._client.submit(fn, *args, pure=False) for args in calls]
-        for fut in as_completed(futures):
-            yield fut.result()
-            fut.release()
+        try:
+            for fut in as_completed(futures):
+                yield fut.result()
+                fut.release()
+        finally:
+            # an interrupted batch (Ctrl-C, a failed task) must not keep the workers busy: what
+            # finished is already checkpointed by the caller, the rest is recomputed on resume
+            self._client.cancel([f for f in futures if not f.done()])
 
-    def close(self):
+    def close(self, timeout_s: float | None = None):
+        """Close the client and, if this runner started it, the local cluster."""
         if self._client is not None:
-            self._client.close()
+            self._client.close(timeout=timeout_s) if timeout_s else self._client.close()
         if self._cluster is not None:
-            self._cluster.close()
+            self._cluster.close(timeout=timeout_s) if timeout_s else self._cluster.close()
         self._client = self._cluster = None
 
     def __enter__(self):
         return self
 
-    def __exit__(self, *exc):
-        self.close()
+    def __exit__(self, exc_type, exc, tb):
+        # on an interruption do not wait for running solves to end: their workers are shut down
+        self.close(INTERRUPT_CLOSE_S if exc_type is not None else None)
 
 
 __all__ = ["LOCAL_WORKERS", "TaskRunner"]
