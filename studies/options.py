@@ -40,6 +40,24 @@ def positive_float(text: str) -> float:
     return value
 
 
+def coil_pair(text: str) -> tuple[float, float]:
+    """argparse type of ``--coil``: ``"R_m,L_m"`` (ohm, H), both finite and >= 0.
+
+    >>> coil_pair("1,0.01")
+    (1.0, 0.01)
+    """
+    parts = [p.strip() for p in str(text).split(",")]
+    if len(parts) != 2 or not all(parts):
+        raise argparse.ArgumentTypeError(f"expected R_m,L_m (ohm, H), got {text!r}")
+    try:
+        values = tuple(float(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not two numbers: {text!r}") from None
+    if not all(math.isfinite(v) and v >= 0 for v in values):
+        raise argparse.ArgumentTypeError(f"R_m and L_m must be finite and >= 0, got {text}")
+    return values
+
+
 def int_at_least(low: int):
     """argparse type: an integer >= ``low``."""
     def parse(text: str) -> int:
@@ -130,7 +148,7 @@ def values_from(args, netlist) -> dict[str, float]:
 
 
 def add_operating_point_args(parser, speed: bool = True, box: bool = False):
-    """``--speed``, ``--noise-intensity``, ``--baseline-damping``, ``--motor-constant`` [and ``--box``]."""
+    """``--speed``, ``--noise-intensity``, ``--baseline-damping``, ``--motor-constant``, ``--coil`` [and ``--box``]."""
     g = parser.add_argument_group("operating point")
     if speed:
         g.add_argument("--speed", type=positive_float, default=None, metavar="M_S",
@@ -143,6 +161,9 @@ def add_operating_point_args(parser, speed: bool = True, box: bool = False):
                         f"(default {DEFAULT_BASELINE_DAMPING_NS_PER_M:g}, calibrated)")
     g.add_argument("--motor-constant", type=positive_float, default=None, metavar="KK",
                    help="motor constant k_t k_e, N/A * V s/m (default 0.9801, Table 1)")
+    g.add_argument("--coil", type=coil_pair, default=None, metavar="R_M,L_M",
+                   help="motor coil resistance (ohm) and inductance (H) in series with the network, "
+                        "e.g. 1,0.01 (default 0,0: the paper's ideal motor; the damper Z0 has none)")
     if box:
         g.add_argument("--box", default="paper", metavar="NAME",
                        help="element box: paper ([1e-9, 0.8] H and F, [1e-9, 1000] ohm) or wide "
@@ -156,6 +177,7 @@ def operating_point_from(args) -> OperatingPoint:
     return OperatingPoint.at(speed_m_s=getattr(args, "speed", None), noise_intensity=args.noise_intensity,
                              baseline_damping_Ns_per_m=args.baseline_damping,
                              motor_constant=getattr(args, "motor_constant", None),
+                             coil=getattr(args, "coil", None),
                              box=ElementBox.named(box) if isinstance(box, str) else box)
 
 

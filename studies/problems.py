@@ -41,7 +41,8 @@ class SuspensionProblem(BaseProblem):
                 "netlist": None if t.model.network is None else t.model.network.text(),
                 "speed_m_s": op.speed_m_s, "noise_intensity": op.noise_intensity,
                 "baseline_damping_Ns_per_m": op.baseline_damping_Ns_per_m,
-                "motor_constant": op.motor_constant, "operating_point": op.to_dict()}
+                "motor_constant": op.motor_constant, "coil_resistance_ohm": op.coil[0],
+                "coil_inductance_H": op.coil[1], "operating_point": op.to_dict()}
 
 
 def table2_problem(network: str | None, point: OperatingPoint | None = None) -> SuspensionProblem:

@@ -8,7 +8,8 @@ from formulations.h2.lyapunov import RMS
 from formulations.operating_point import OperatingPoint
 
 #: flat operating-point fields every record has carried since before ``operating_point`` existed
-FLAT_POINT_KEYS = ("speed_m_s", "noise_intensity", "baseline_damping_Ns_per_m", "motor_constant")
+FLAT_POINT_KEYS = ("speed_m_s", "noise_intensity", "baseline_damping_Ns_per_m", "motor_constant",
+                   "coil_resistance_ohm", "coil_inductance_H")
 
 
 @dataclass(frozen=True)
@@ -59,6 +60,7 @@ class RunRecord:
         out = {"network": self.network, "netlist": self.netlist,
                "speed_m_s": p.speed_m_s, "noise_intensity": p.noise_intensity,
                "baseline_damping_Ns_per_m": p.baseline_damping_Ns_per_m, "motor_constant": p.motor_constant,
+               "coil_resistance_ohm": p.coil[0], "coil_inductance_H": p.coil[1],
                "operating_point": p.to_dict()}
         for f in fields(self):
             if f.name not in ("network", "netlist", "point", "extra"):
@@ -75,7 +77,8 @@ class RunRecord:
         else:
             point = OperatingPoint.at(speed_m_s=d["speed_m_s"], noise_intensity=d["noise_intensity"],
                                       baseline_damping_Ns_per_m=d["baseline_damping_Ns_per_m"],
-                                      motor_constant=d.get("motor_constant"))
+                                      motor_constant=d.get("motor_constant"),
+                                      coil=(d.get("coil_resistance_ohm", 0.0), d.get("coil_inductance_H", 0.0)))
         names = {f.name for f in fields(cls)} - {"point", "extra"}
         known = {k: d[k] for k in names if k in d}
         if known.get("g") is not None:

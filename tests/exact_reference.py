@@ -4,6 +4,9 @@ The closed loop is written straight from Eq. (5)-(7) in the Laplace domain, with
 network admittance Y(s) from sympy nodal analysis and every parameter a Rational.
 For a strictly proper G = n/d with d Hurwitz, H2^2 = x_{m-1}/d_m where x solves
 n(s) n(-s) = d(s) x(-s) + d(-s) x(s) (deg x < m = deg d).
+
+The motor coil of the vehicle (R_m, L_m) enters as the series impedance it is: the motor
+sees 1/(R_m + s L_m + 1/Y) = num / (den + (R_m + s L_m) num) for Y = num/den.
 """
 from __future__ import annotations
 
@@ -77,6 +80,9 @@ def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rat
         sub = {syms[k]: R(values[k]) for k in syms}
         yn = sp.Poly(sp.expand(kk * num.subs(sub)).subs(s, S), S)
         yd = sp.Poly(sp.expand(den.subs(sub)).subs(s, S), S)
+        # the coil in series: 1/(R_m + s L_m + den/num) = num / (den + (R_m + s L_m) num)
+        coil = R(v.coil_resistance_ohm) + R(v.coil_inductance_H) * S
+        yd = yd + sp.Poly(sp.expand(coil * num.subs(sub).subs(s, S)), S)
     n00, n0, gq = sp.Rational(11, 1000), sp.Rational(1, 10), sp.Rational(256, 10**6)
     u = R(speed)
     a = 2 * sp.pi * n00 * u

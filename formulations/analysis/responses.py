@@ -22,7 +22,8 @@ Equivalent damping ratio
 Eq. (18)-(23) of the paper: a damper c has zeta = c / (2 sqrt(k_s m_s)); the motor
 with the network across it exerts F = k_t k_e Y(s) v_rel, so the network's
 frequency-dependent counterpart is zeta_e(f) = |k_t k_e Y(j 2 pi f)| / (2 sqrt(k_s m_s)),
-with Y = 1/Z_e the network's admittance. :func:`printed_eq22_check` records where the
+with Y = 1/Z_e the network's admittance; behind a motor coil (R_m, L_m) the motor sees
+1/(R_m + s L_m + 1/Y) instead. :func:`printed_eq22_check` records where the
 paper's printed Eq. (19)-(22) depart from this.
 """
 from __future__ import annotations
@@ -97,9 +98,14 @@ def damper_damping_ratio(c: float, vehicle: Vehicle = Vehicle()) -> float:
 
 
 def equivalent_damping_ratio(netlist, values: dict, freqs_hz, vehicle: Vehicle = Vehicle()) -> np.ndarray:
-    """zeta_e(f) = |k_t k_e Y(j 2 pi f)| / (2 sqrt(k_s m_s)), Y = 1/Z_e the network's admittance."""
+    """zeta_e(f) = |k_t k_e Y(j 2 pi f)| / (2 sqrt(k_s m_s)), Y = 1/Z_e the network's admittance.
+
+    With a motor coil, Y is the admittance the motor sees, 1/(R_m + s L_m + 1/Y_network).
+    """
     s = 2j * np.pi * np.atleast_1d(np.asarray(freqs_hz, dtype=float))
     Y = netlist.admittance(values, s)
+    if vehicle.has_coil:
+        Y = Y / (1 + (vehicle.coil_resistance_ohm + s * vehicle.coil_inductance_H) * Y)
     return np.abs(vehicle.motor_constant * Y) / critical_damping(vehicle)
 
 

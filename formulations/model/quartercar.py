@@ -9,7 +9,13 @@ absolute velocity, branch current = force):
 * an electrical element across the motor becomes, through F = k_t k_e Y(s) v_rel,
   a mechanical element between body (terminal ``a``) and stator (terminal ``b``):
   R -> damper k_t k_e / R, L -> spring k_t k_e / L, C -> inerter k_t k_e C;
-* the conventional suspension Z0 is a damper c_pas between body and stator.
+* the conventional suspension Z0 is a damper c_pas between body and stator;
+* the motor coil (R_m, L_m) is in series with the network, so the motor sees
+  1/(R_m + s L_m + 1/Y): by the same analogy two branches R_m/kk and L_m/kk between the
+  body node and the network's terminal ``a`` (only those that are nonzero: with the ideal
+  motor the circuit, and so every number, is exactly the coil-free one). The damper Z0 is
+  not connected to the motor and never gets a coil. The network's own admittance Y (and so
+  its passivity) does not change; the series R_m + s L_m is itself positive real.
 
 Outputs: BA = z_s'' (rate of the m_s capacitor voltage), SWS = z_s - z_us = F_ks / k_s
 and DTL = K_t (z_ur - z_r) (the tyre inductor current).
@@ -40,8 +46,41 @@ _MECHANICAL = (
 )
 
 
-def _node(name: str) -> str:
-    return {"a": "s", "b": "us"}.get(name, f"n.{name}")
+#: (branch name, analog kind, Vehicle attribute) of the coil, in series from the body node to terminal a
+_COIL = (("coil.R_m", "R", "coil_resistance_ohm"), ("coil.L_m", "L", "coil_inductance_H"))
+
+
+def _node(name: str, terminal_a: str = "s") -> str:
+    return {"a": terminal_a, "b": "us"}.get(name, f"n.{name}")
+
+
+def coil_elements(network: Netlist | None, vehicle: Vehicle | None) -> tuple[str, ...]:
+    """Names of the coil branches the loop has: the nonzero ones of R_m, L_m, none for Z0.
+
+    >>> coil_elements(Netlist.parse("a-b:R"), Vehicle().with_coil(1.0, 0.0))
+    ('coil.R_m',)
+    >>> coil_elements(None, Vehicle().with_coil(1.0, 0.01))
+    ()
+    """
+    if network is None or vehicle is None:
+        return ()
+    return tuple(name for name, _, attr in _COIL if getattr(vehicle, attr) > 0)
+
+
+def _loop_circuit(network: Netlist | None, coil: tuple[str, ...]) -> Circuit:
+    branches = list(_MECHANICAL)
+    if network is None:
+        branches.append(Branch("c", "R", "s", "us"))
+        return Circuit(branches)
+    # the coil chain s -> m.1 -> ... -> m.a; "m." names never collide with the network's "n." nodes
+    chain = ["s"] + [f"m.{i}" for i in range(1, len(coil))] + (["m.a"] if coil else [])
+    terminal_a = chain[-1]
+    for e in network.elements:
+        branches.append(Branch(f"net.{e.name}", e.kind, _node(e.node_p, terminal_a), _node(e.node_n, terminal_a)))
+    kinds = {name: kind for name, kind, _ in _COIL}
+    for name, p, n in zip(coil, chain[:-1], chain[1:]):
+        branches.append(Branch(name, kinds[name], p, n))
+    return Circuit(branches)
 
 
 @dataclass(frozen=True)
@@ -58,13 +97,34 @@ class QuarterCar:
 
     @cached_property
     def circuit(self) -> Circuit:
-        branches = list(_MECHANICAL)
-        if self.network is None:
-            branches.append(Branch("c", "R", "s", "us"))
-        else:
-            for e in self.network.elements:
-                branches.append(Branch(f"net.{e.name}", e.kind, _node(e.node_p), _node(e.node_n)))
-        return Circuit(branches)
+        """The loop with the paper's ideal motor (no coil); :meth:`structure` for a given vehicle."""
+        return self.structure(None)
+
+    @cached_property
+    def _structures(self) -> dict:
+        return {}
+
+    def structure(self, vehicle: Vehicle | None) -> Circuit:
+        """The loop's circuit for ``vehicle``: it depends on which coil elements are nonzero.
+
+        Built once per (network, coil elements) and kept; ``None`` is the ideal motor.
+
+        >>> qc = QuarterCar(Netlist.parse("a-b:R"))
+        >>> len(qc.structure(Vehicle().with_coil(1.0, 0.01)).branches) - len(qc.circuit.branches)
+        2
+        """
+        coil = coil_elements(self.network, vehicle)
+        if coil not in self._structures:
+            self._structures[coil] = _loop_circuit(self.network, coil)
+        return self._structures[coil]
+
+    def conserved_for(self, vehicle: Vehicle | None) -> np.ndarray:
+        """:meth:`Circuit.conserved` of :meth:`structure` (cached with it)."""
+        circ = self.structure(vehicle)
+        key = ("conserved", coil_elements(self.network, vehicle))
+        if key not in self._structures:
+            self._structures[key] = circ.conserved()
+        return self._structures[key]
 
     @property
     def parameter_names(self) -> tuple[str, ...]:
@@ -72,7 +132,8 @@ class QuarterCar:
 
     @cached_property
     def conserved(self) -> np.ndarray:
-        return self.circuit.conserved()
+        """Conserved modes of the ideal-motor loop (:meth:`conserved_for` for a given vehicle)."""
+        return self.conserved_for(None)
 
     def branch_values(self, vehicle: Vehicle, params: dict) -> dict:
         """Analog branch values (capacitance, resistance, inductance) of the loop."""
@@ -88,6 +149,10 @@ class QuarterCar:
             for e in self.network.elements:
                 v = params[e.name]
                 out[f"net.{e.name}"] = {"R": v / kk, "L": v / kk, "C": v * kk}[e.kind]
+            # electrical R_m, L_m in series -> analog R_m/kk, L_m/kk (same rule as the network's R, L)
+            for name, _, attr in _COIL:
+                if name in coil_elements(self.network, vehicle):
+                    out[name] = getattr(vehicle, attr) / kk
         return out
 
     def state_space(self, vehicle: Vehicle, params: dict, decay_per_s, gain, ops=NUMPY):
@@ -97,7 +162,7 @@ class QuarterCar:
         coordinates) followed by z_r. Conserved modes are deflated to the rate
         :data:`DEFLATION_RATE`; they are uncontrollable, so the outputs are unchanged.
         """
-        circ = self.circuit
+        circ = self.structure(vehicle)
         E, A0, B0 = circ.assemble(self.branch_values(vehicle, params), ops)
         n = circ.n_cap_states + len(circ.link_idx["L"])
         root_d = ops.sqrt(ops.diag_of(E))
@@ -106,7 +171,7 @@ class QuarterCar:
         A_z = ops.solve(E_hat, ops.div(A0, scale))
         b_z = ops.solve(E_hat, ops.div(B0, ops.col(root_d)))
         A_def = A_z
-        psi = self.conserved
+        psi = self.conserved_for(vehicle)
         if psi.shape[1]:
             phi = ops.div(ops.mm(E, ops.const(psi)), ops.col(root_d))
             # the projector onto span(phi) from an orthonormal basis: phi (phi^T phi)^-1 phi^T is the
@@ -137,4 +202,4 @@ def make_quarter_car(network: "Netlist | str | None") -> QuarterCar:
     return QuarterCar(network)
 
 
-__all__ = ["QuarterCar", "OUTPUTS", "make_quarter_car"]
+__all__ = ["QuarterCar", "OUTPUTS", "coil_elements", "make_quarter_car"]

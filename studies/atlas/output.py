@@ -76,7 +76,7 @@ def markdown(result: AtlasResult) -> str:
         f"# Topology atlas: {c['networks']} networks, one resistor and up to {s['max_reactive']} reactive elements",
         "",
         f"Operating point: {p.speed_m_s:g} m/s, noise intensity {p.noise_intensity:g}, baseline damper "
-        f"{p.baseline_damping_Ns_per_m:g} N s/m, motor constant {p.motor_constant:g}, box `{p.box.name}` "
+        f"{p.baseline_damping_Ns_per_m:g} N s/m, motor constant {p.motor_constant:g}, coil R_m {p.coil[0]:g} ohm, L_m {p.coil[1]:g} H, box `{p.box.name}` "
         f"(L {list(p.box.inductance_H)} H, C {list(p.box.capacitance_F)} F, R {list(p.box.resistance_ohm)} ohm).",
         f"Each network: multi-start IPOPT from {s['starts']} scrambled Sobol starts (seed {s['seed']}) and the "
         f"{s['corners']} box corners, at most {s['max_iter']} iterations a start; every optimum re-evaluated by "

@@ -62,7 +62,7 @@ def markdown(run: FrontSet) -> str:
 
 
 PROVENANCE_FIELDS = ("network", "netlist", "speed_m_s", "noise_intensity", "baseline_damping_Ns_per_m",
-                     "motor_constant", "solver", "seed")
+                     "motor_constant", "coil_resistance_ohm", "coil_inductance_H", "solver", "seed")
 
 
 def write_csv(path, fronts: dict) -> Path:
