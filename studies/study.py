@@ -27,6 +27,7 @@ from . import analyses as an
 from . import bench
 from . import table2 as t2
 from .atlas import run_atlas
+from .motor import run_motor
 from .options import dumps, jsonable
 from .pareto import all_fronts
 from .report import render
@@ -162,6 +163,12 @@ def section_atlas(s: Study) -> dict:
     return _relative(out, s.out)
 
 
+def section_motor(s: Study) -> dict:
+    """The motor study (:mod:`studies.motor`): the quick budget runs its small grid with few starts."""
+    d = s.out / "motor"
+    return _relative(run_motor(quick=s.budget == "quick", point=s.point, out_dir=d, progress=s.progress), s.out)
+
+
 #: the sections in the order they run and the report follows
 SECTIONS = (
     ("calibration", section_calibration),
@@ -172,6 +179,7 @@ SECTIONS = (
     ("pareto", section_pareto),
     ("analyses", section_analyses),
     ("atlas", section_atlas),
+    ("motor", section_motor),
 )
 SECTION_NAMES = tuple(name for name, _ in SECTIONS)
 

@@ -17,7 +17,8 @@ def run_json(capsys, *argv):
 
 def test_evaluate_json_has_exactly_the_documented_keys(capsys):
     out = run_json(capsys, "evaluate", "--network", "Z7", "--values", "L1=1e-3,L2=2e-3,C1=0.2,C2=0.3,R=7e-4")
-    assert set(out) == {"network", "values", "speed_m_s", "noise_intensity", "stable", "rms"}
+    assert set(out) == {"network", "values", "speed_m_s", "noise_intensity", "motor_constant", "coil_resistance_ohm",
+                        "coil_inductance_H", "stable", "rms"}
     expected = evaluate(QuarterCar(resolve("Z7")), out["values"], Road(noise_intensity=out["noise_intensity"]))
     assert out["stable"] is True
     assert out["rms"]["DTL"] == pytest.approx(expected.DTL, rel=1e-12)

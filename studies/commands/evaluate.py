@@ -41,14 +41,16 @@ def run(args):
     except NotStable:
         rms, stable = None, False
     payload = {"network": label, "values": values, "speed_m_s": point.speed_m_s,
-               "noise_intensity": point.noise_intensity, "stable": stable, "rms": rms}
+               "noise_intensity": point.noise_intensity, "motor_constant": point.motor_constant,
+               "coil_resistance_ohm": point.coil[0], "coil_inductance_H": point.coil[1], "stable": stable, "rms": rms}
     emit(args, payload, _text(payload))
     return 0
 
 
 def _text(p) -> str:
     vals = ", ".join(f"{k}={v:.6g}" for k, v in p["values"].items())
-    head = f"{p['network']}  [{vals}]  u={p['speed_m_s']:g} m/s  q={p['noise_intensity']:g}"
+    head = (f"{p['network']}  [{vals}]  u={p['speed_m_s']:g} m/s  q={p['noise_intensity']:g}  "
+            f"k_t k_e={p['motor_constant']:g}  coil {p['coil_resistance_ohm']:g} ohm, {p['coil_inductance_H']:g} H")
     if not p["stable"]:
         return head + "\nnot stable: the closed loop has no finite RMS"
     r = p["rms"]

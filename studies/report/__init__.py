@@ -10,6 +10,7 @@ from __future__ import annotations
 from .analyses import analyses_section
 from .atlas import atlas_section
 from .conclusions import conclusions
+from .motor import motor_section
 from .sections import bench_section, calibration, generic, misprints, passivity, table2_section
 
 
@@ -31,7 +32,8 @@ def render(results: dict, full: bool) -> str:
              misprints(results.get("networks")), table2_section(results.get("table2")), bench_section(results.get("bench")),
              passivity(results.get("passivity_paper")),
              generic("Pareto fronts of comfort against tyre load", results.get("pareto")),
-             analyses_section(results.get("analyses")), atlas_section(results.get("atlas")), conclusions(results),
+             analyses_section(results.get("analyses")), atlas_section(results.get("atlas")),
+             motor_section(results.get("motor")), conclusions(results),
              _timings(results)]
     return "\n\n".join(p for p in parts if p) + "\n"
 

@@ -1,0 +1,260 @@
+"""The motor study's result, verdicts and files: motor.md, motor.json, motor.csv, motor.png.
+
+Every number and verdict is computed here from the rows of one run (nothing is typed in):
+the ranking of the candidates at each motor, whether it changes once the motor has a coil, and
+which network to build (the best *buildable* candidate -- feasible, no element on the box --
+that beats Z0*, else the damper Z0* itself).
+"""
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+from formulations.operating_point import ElementBox
+
+from ..atlas.result import BEAT_RTOL
+from ..options import jsonable, write_json
+from .records import CANDIDATES, LABELS, MotorRow
+
+
+def _order(row: MotorRow) -> list[str]:
+    """Candidate kinds of a row, best first: feasible by J, then the rest."""
+    cands = [c for c in row.candidates]
+    return [c.kind for c in sorted(cands, key=lambda c: (not c.feasible, c.J if c.feasible else math.inf, c.kind))]
+
+
+def _build(row: MotorRow) -> dict:
+    """What to build at this motor: the best buildable design that beats Z0*, else Z0*."""
+    z = row.get("Z0*")
+    line = z.J * (1 - BEAT_RTOL) if z is not None and z.J is not None else math.inf
+    ok = [c for c in row.candidates if c.kind not in ("Z0*", "bound") and c.buildable and c.J < line]
+    if ok:
+        best = min(ok, key=lambda c: c.J)
+        return {"kind": best.kind, "network": best.network, "J": best.J,
+                "gain_over_z0_star": (z.J - best.J) / z.J,
+                "why": f"{best.network} ({LABELS[best.kind]}) beats Z0* with no element on the box"}
+    beats = [c for c in row.candidates if c.kind not in ("Z0*", "bound") and c.feasible and c.J < line]
+    why = ("no network beats Z0*" if not beats else
+           "the networks that beat Z0* (" + ", ".join(f"{c.network}" for c in beats) +
+           ") all have an element on the box")
+    return {"kind": "Z0*", "network": "Z0*", "J": None if z is None else z.J, "gain_over_z0_star": 0.0,
+            "why": why + ": build the damper Z0*"}
+
+
+def collect(rows: list[MotorRow], settings: dict, quick: bool, wall_s: float, n_solved: int,
+            cluster_startup_s: float, scheduler: str) -> dict:
+    """The JSON-able result: the rows, each row's ranking and build verdict, and the overall verdicts."""
+    table = []
+    for row in rows:
+        g = row.grid_point
+        table.append({"grid_point": g.to_dict(), "slug": g.slug, "operating_point": row.point.to_dict(),
+                      "candidates": {c.kind: c.to_dict() for c in row.candidates},
+                      "ranking": _order(row), "build": _build(row), "wall_s": row.wall_s})
+    ideal = {r["grid_point"]["motor_constant"]: r for r in table
+             if r["grid_point"]["coil_resistance_ohm"] == 0 and r["grid_point"]["coil_inductance_H"] == 0}
+    changes = []
+    for r in table:
+        g = r["grid_point"]
+        ref = ideal.get(g["motor_constant"])
+        if ref is None or ref is r:
+            continue
+        best_net = {k: (r["candidates"].get(k) or {}).get("network") for k in ("atlas-paper", "atlas-wide", "nine")}
+        ref_net = {k: (ref["candidates"].get(k) or {}).get("network") for k in best_net}
+        changes.append({"slug": r["slug"], "against": ref["slug"], "ranking": r["ranking"],
+                        "ideal_ranking": ref["ranking"], "ranking_changes": r["ranking"] != ref["ranking"],
+                        "best_networks": best_net, "ideal_best_networks": ref_net,
+                        "best_network_changes": {k: best_net[k] != ref_net[k] for k in best_net}})
+    any_change = any(c["ranking_changes"] or any(c["best_network_changes"].values()) for c in changes)
+    has_bound = any("bound" in r["candidates"] for r in table)
+    return jsonable({
+        "rows": table, "coil_changes": changes,
+        "verdicts": {
+            "ranking_changes_with_coil": any(c["ranking_changes"] for c in changes),
+            "best_network_changes_with_coil": any(any(c["best_network_changes"].values()) for c in changes),
+            "anything_changes_with_coil": any_change,
+            "buildable_networks_beating_z0_star": sorted({r["build"]["network"] for r in table
+                                                          if r["build"]["kind"] != "Z0*"}),
+            "bound_column": "filled" if has_bound else
+            "not computed: studies.bound.run_bound is not available on this branch (hook: "
+            "studies.motor.run.bound_candidate)",
+        },
+        "settings": {**settings, "quick": quick}, "wall_s": wall_s, "n_solved": n_solved,
+        "cluster_startup_s": cluster_startup_s, "scheduler": scheduler,
+    })
+
+
+def _fmt_J(c) -> str:
+    if not c:
+        return "n/a"
+    if c["J"] is None:
+        v = c.get("violation")
+        return "infeasible" + (f" (viol. {v:.2g})" if v is not None else "")
+    return f"{c['J']:.4f}"
+
+
+def _cell(text: str) -> str:
+    """Markdown table cell: a network name's parallel bars escaped."""
+    return str(text).replace("|", "\\|")
+
+
+def _outside_paper_box(c) -> list[str]:
+    box = ElementBox.named("paper")
+    return [n for n, v in c["values"].items() if n != "c" and not box.bounds(n)[0] <= v <= box.bounds(n)[1]]
+
+
+def _values(c) -> str:
+    if not c or not c["values"]:
+        return c.get("note", "") if c else ""
+    ends, outside = c["at_bounds"], _outside_paper_box(c)
+    parts = []
+    for n, p in c["practical"].items():
+        text = f"{n} = " + ("" if p["electrical"] == "-" else f"{p['electrical']} = ") + p["mechanical"]
+        text += f" **[{ends[n]} bound]**" if n in ends else ""
+        text += " (outside the paper's box)" if n in outside else ""
+        parts.append(text)
+    return "; ".join(parts)
+
+
+def markdown(result: dict) -> str:
+    s = result["settings"]
+    lines = [
+        "# A real motor: motor constant, coil resistance and inductance",
+        "",
+        "J = DTL / DTL_pas (lower is better) subject to BA, SWS and DTL no worse than the baseline Z0, "
+        "at each motor k_t k_e (N/A * V s/m) and coil R_m (ohm), L_m (H) in series with the network. "
+        f"Atlas: every network of one resistor and at most {s['max_reactive']} reactive elements; the paper's "
+        f"nine on the paper's box. Multi-start IPOPT, {s['starts']} Sobol starts per network plus the box "
+        f"corners, seed {s['seed']}" + (" (--quick: small grid, few starts)" if s["quick"] else "") + ".",
+        "A design is **buildable** when it is feasible and no element ends on the box "
+        "(ElementBox.at_bounds: within 1e-3 decades of a bound). Element values: electrical = mechanical "
+        "through the motor (L -> spring k/L, C -> inerter k C, R -> damper k/R).",
+        "",
+        "| k_t k_e | R_m (ohm) | L_m (H) | max damping k/R_m (N s/m) | " +
+        " | ".join(LABELS[k] for k in CANDIDATES) + " | build |",
+        "|---" * (5 + len(CANDIDATES)) + "|",
+    ]
+    for r in result["rows"]:
+        g, c = r["grid_point"], r["candidates"]
+        cells = []
+        for k in CANDIDATES:
+            x = c.get(k)
+            if x is None:
+                cells.append("not computed" if k == "bound" else "n/a")
+                continue
+            tag = "" if x["kind"] in ("Z0*", "bound") else (" buildable" if x["buildable"] else
+                                                            (" on box" if x["feasible"] else ""))
+            cells.append(_cell(f"{_fmt_J(x)} {x['network'] if x['kind'] not in ('Z0*', 'bound') else ''}{tag}".strip()))
+        md = g["max_damping_Ns_per_m"]
+        lines.append(f"| {g['motor_constant']:g} | {g['coil_resistance_ohm']:g} | {g['coil_inductance_H']:g} | "
+                     f"{'inf' if md is None else f'{md:.4g}'} | " + " | ".join(cells) + f" | {_cell(r['build']['network'])} |")
+    lines += ["", "## Element values", ""]
+    for r in result["rows"]:
+        lines.append(f"**{r['slug']}** (ranking: {' < '.join(r['ranking'])}; build: {r['build']['why']})")
+        for k in CANDIDATES:
+            x = r["candidates"].get(k)
+            if x is not None:
+                lines.append(f"- {LABELS[k]}: {x['network']} `{x['netlist'] or ''}` J {_fmt_J(x)}: {_values(x)}")
+        lines.append("")
+    v = result["verdicts"]
+    lines += ["## Reading", ""]
+    lines.append("* With a coil the ranking of the candidates **" +
+                 ("changes" if v["ranking_changes_with_coil"] else "does not change") +
+                 "** against the ideal motor of the same k_t k_e, and the best network of the atlas or of the nine **" +
+                 ("changes" if v["best_network_changes_with_coil"] else "does not change") + "**.")
+    for ch in result["coil_changes"]:
+        moved = [k for k, b in ch["best_network_changes"].items() if b]
+        lines.append(f"  - {ch['slug']} vs {ch['against']}: ranking {' < '.join(ch['ranking'])} "
+                     f"(ideal {' < '.join(ch['ideal_ranking'])})" +
+                     (f"; best network changes in {', '.join(moved)}: " +
+                      ", ".join(f"{ch['ideal_best_networks'][k]} -> {ch['best_networks'][k]}" for k in moved)
+                      if moved else "; same best networks"))
+    for r in result["rows"]:
+        g, z = r["grid_point"], r["candidates"].get("Z0*")
+        if g["coil_resistance_ohm"] > 0 and z is not None:
+            cap, c = g["max_damping_Ns_per_m"], z["values"]["c"]
+            lines.append(f"* {r['slug']}: the coil caps the damping any network adds at k_t k_e / R_m = {cap:.4g} N s/m, "
+                         + ("below" if cap < c else "above") + f" Z0*'s c = {c:.4g} N s/m.")
+    nets = v["buildable_networks_beating_z0_star"]
+    lines.append("* Which network to build: " + (
+        "where a buildable network beats Z0* (per row above): " + ", ".join(nets) if nets else
+        "at no grid point does a buildable network beat Z0*: build the damper Z0*") + ".")
+    lines.append(f"* Bound column: {v['bound_column']}.")
+    lines += ["", f"Wall time {result['wall_s']:.0f} s ({result['n_solved']} grid points solved, the rest resumed; "
+              f"scheduler {result['scheduler']})."]
+    return "\n".join(lines) + "\n"
+
+
+def write_csv(path, result: dict) -> Path:
+    cols = ["motor_constant", "coil_resistance_ohm", "coil_inductance_H", "candidate", "network", "netlist", "box",
+            "feasible", "J", "violation", "buildable", "at_bounds", "values_SI", "values_practical", "build"]
+    path = Path(path)
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(cols)
+        for r in result["rows"]:
+            g = r["grid_point"]
+            for k in CANDIDATES:
+                c = r["candidates"].get(k)
+                if c is None:
+                    continue
+                w.writerow([g["motor_constant"], g["coil_resistance_ohm"], g["coil_inductance_H"], k, c["network"],
+                            c["netlist"] or "", c["box"], c["feasible"], "" if c["J"] is None else c["J"],
+                            "" if c["violation"] is None else c["violation"], c["buildable"],
+                            " ".join(f"{n}:{b}" for n, b in c["at_bounds"].items()),
+                            " ".join(f"{n}={v:.6g}" for n, v in c["values"].items()),
+                            "; ".join(f"{n}={p['electrical']}={p['mechanical']}" for n, p in c["practical"].items()),
+                            r["build"]["network"]])
+    return path
+
+
+def plot(path, result: dict) -> Path:
+    """J of the candidates against k_t k_e, one panel per coil resistance (L_m = 0); the L_m case as
+    open markers in the panel of its R_m."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = result["rows"]
+    rs = sorted({r["grid_point"]["coil_resistance_ohm"] for r in rows if r["grid_point"]["coil_inductance_H"] == 0})
+    fig, axes = plt.subplots(1, len(rs), figsize=(4.2 * len(rs), 3.6), sharey=True, squeeze=False)
+    markers = dict(zip(CANDIDATES, "s o ^ v D".split()))
+    for ax, rm in zip(axes[0], rs):
+        sel = sorted((r for r in rows if r["grid_point"]["coil_resistance_ohm"] == rm
+                      and r["grid_point"]["coil_inductance_H"] == 0), key=lambda r: r["grid_point"]["motor_constant"])
+        ks = [r["grid_point"]["motor_constant"] for r in sel]
+        for k in CANDIDATES:
+            ys = [(r["candidates"].get(k) or {}).get("J") for r in sel]
+            if any(y is not None for y in ys):
+                ax.semilogx(ks, [math.nan if y is None else y for y in ys], marker=markers[k], label=LABELS[k])
+        for r in rows:
+            g = r["grid_point"]
+            if g["coil_inductance_H"] > 0 and g["coil_resistance_ohm"] == rm:
+                for k in CANDIDATES:
+                    y = (r["candidates"].get(k) or {}).get("J")
+                    if y is not None:
+                        ax.semilogx([g["motor_constant"]], [y], marker=markers[k], mfc="none", color="k", ls="",
+                                    label=f"{LABELS[k]}, L_m = {g['coil_inductance_H'] * 1e3:g} mH")
+        ax.set_title(f"R_m = {rm:g} ohm")
+        ax.set_xlabel("motor constant k_t k_e (N/A V s/m)")
+        ax.grid(True, which="both", lw=0.3)
+    axes[0, 0].set_ylabel("J = DTL / DTL_pas (infeasible omitted)")
+    axes[0, -1].legend(fontsize=6)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def write_outputs(result: dict, out) -> dict:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    files = {"md": out / "motor.md", "csv": write_csv(out / "motor.csv", result), "png": plot(out / "motor.png", result),
+             "json": out / "motor.json"}
+    files["md"].write_text(markdown(result))
+    write_json(files["json"], {**result, "files": {k: str(v) for k, v in files.items()}})
+    return {k: str(v) for k, v in files.items()}
+
+
+__all__ = ["collect", "markdown", "plot", "write_csv", "write_outputs"]

@@ -1,0 +1,193 @@
+"""``run_motor``: the motor study over :func:`studies.motor.records.grid`, checkpointed per grid point.
+
+At each grid point (k_t k_e, R_m, L_m): Z0* (:func:`best_damper`, mechanical, the same at every
+point), the best of the paper's nine re-optimised there (each preset solved like an atlas network,
+:func:`studies.atlas.solve.solve_network`, on the paper's box), and the best atlas network with at
+most three reactive elements on the paper's and on the wide box (:func:`studies.atlas.run_atlas`).
+One Dask cluster serves the whole study.
+
+Checkpoints: ``OUT/motor.jsonl`` holds one :class:`MotorRow` per finished grid point;
+``OUT/points/SLUG/`` the per-network stores of the nine and of the two atlas runs, so an interrupted
+grid point resumes network by network.
+"""
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import replace
+from pathlib import Path
+
+from tqdm import tqdm
+
+from formulations.atlas import AtlasNetwork
+from formulations.model.netlist import Netlist
+from formulations.operating_point import OperatingPoint
+from formulations.paper.presets import PRESETS
+from formulations.problems.retuned import best_damper
+
+from ..atlas import engine
+from ..atlas.record import result_key
+from ..atlas.solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, MAX_ITER
+from ..atlas.store import AtlasStore
+from ..store import JsonlStore
+from .records import Candidate, GridPoint, MotorRow, grid
+
+DEFAULT_OUT = "results/motor"
+#: --quick: Sobol starts per network (full: the atlas default)
+QUICK_STARTS = 4
+MAX_REACTIVE = 3
+
+
+class MotorStore(JsonlStore):
+    """``motor.jsonl``: one :class:`MotorRow` per finished grid point."""
+
+    kind = MotorRow
+
+
+def preset_network(name: str) -> AtlasNetwork:
+    """A preset Z1..Z9 as an atlas network (so the atlas's solve, reduction and checks apply)."""
+    kinds = [e.kind for e in Netlist.parse(PRESETS[name]).elements]
+    return AtlasNetwork(name, PRESETS[name], kinds.count("L"), kinds.count("C"), False, True, name)
+
+
+def _rank(r):
+    if r.feasible:
+        return (0, r.J, r.name)
+    return (1, math.inf if r.violation is None else r.violation, r.name)
+
+
+def _candidate(kind: str, r, point: OperatingPoint) -> Candidate:
+    """The :class:`Candidate` of an atlas :class:`NetworkResult` ``r``."""
+    return Candidate(kind, r.name, r.network.netlist, point.box.name, bool(r.feasible),
+                     r.J if r.feasible else None, r.violation, dict(r.values or {}),
+                     point.box.at_bounds(r.values) if r.values else {}, point.motor_constant,
+                     "" if r.feasible else "no feasible design found: least-violating one shown",
+                     None if r.reduction is None else r.reduction.name)
+
+
+def _z0_star(point: OperatingPoint) -> Candidate:
+    z = best_damper(point)
+    values = {"c": z.damping_Ns_per_m}
+    return Candidate("Z0*", "Z0*", None, "damper range", bool(z.feasible), z.J if z.feasible else None,
+                     None, values, point.box.at_bounds(values), point.motor_constant,
+                     "mechanical damper: not connected to the motor, the same at every grid point")
+
+
+def bound_candidate(point: OperatingPoint, max_degree: int = 3):
+    """The positive-real bound of degree ``max_degree`` at ``point``, or None where it is not available.
+
+    Hook for ``studies.bound.run_bound(max_degree=3, active=False, point=...)`` (another branch):
+    until that module exists this returns None and the table shows the column as not computed.
+    """
+    try:
+        from studies.bound import run_bound          # optional: lands with the bound study
+    except ImportError:
+        return None
+    res = run_bound(max_degree=max_degree, active=False, point=point)
+    return _bound_to_candidate(res, point, max_degree)
+
+
+def _bound_to_candidate(res, point: OperatingPoint, degree: int) -> Candidate:
+    d = res.to_dict() if hasattr(res, "to_dict") else dict(res)
+    per = d.get("per_degree") or d.get("degrees") or []
+    row = next((x for x in per if int(x.get("degree", -1)) == degree), per[-1] if per else {})
+    J = row.get("J")
+    return Candidate("bound", f"PR degree {degree}", None, "none (any PR admittance)", J is not None, J, None,
+                     {}, {}, point.motor_constant,
+                     f"admittance {row.get('admittance', '')}".strip())
+
+
+def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPoint | None = None,
+              scheduler: str | None = None, out_dir=DEFAULT_OUT, progress: bool = True, seed: int = DEFAULT_SEED,
+              max_iter: int = MAX_ITER, with_bound: bool = True, write: bool = True) -> dict:
+    """Run (or resume) the motor study; returns the JSON-able result of :func:`studies.motor.output.collect`.
+
+    Parameters
+    ----------
+    quick
+        The small grid (:func:`grid` ``quick=True``) and :data:`QUICK_STARTS` starts.
+    starts, seed, max_iter
+        Sobol starts per network (default: :data:`studies.atlas.solve.DEFAULT_STARTS`, or
+        :data:`QUICK_STARTS` with ``quick``), their seed and IPOPT's iteration limit per start.
+    point
+        Everything but the motor and the box (default :meth:`OperatingPoint.at`).
+    scheduler
+        ``None`` (one local cluster for the study), ``"tcp://HOST:PORT"`` or ``"sync"``.
+    with_bound
+        Fill the positive-real bound column where :func:`bound_candidate` is available.
+    """
+    from .output import collect, write_outputs
+
+    t0 = time.perf_counter()
+    base = point if point is not None else OperatingPoint.at()
+    starts = (QUICK_STARTS if quick else DEFAULT_STARTS) if starts is None else int(starts)
+    settings = {"starts": starts, "seed": int(seed), "max_iter": int(max_iter), "max_reactive": MAX_REACTIVE,
+                "explore_route": EXPLORE_ROUTE}
+    out = Path(out_dir)
+    store = MotorStore(out / "motor.jsonl")
+    points = grid(quick)
+    rows, todo = {}, []
+    for g in points:
+        row = MotorRow(g, g.point(base), (), settings)
+        (rows.__setitem__(g.slug, store.get(row.key())) if row.key() in store else todo.append(g))
+    cluster, address, startup = None, scheduler, 0.0
+    if todo and scheduler is None:
+        from distributed import LocalCluster    # heavy: only a distributed run needs it
+        ts = time.perf_counter()
+        cluster = LocalCluster(n_workers=engine.LOCAL_WORKERS, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR)
+        address, startup = cluster.scheduler_address, time.perf_counter() - ts
+    bar = tqdm(total=len(points), initial=len(points) - len(todo), desc="motor", unit="point",
+               disable=not progress, leave=False)
+    try:
+        for g in todo:
+            bar.set_postfix_str(g.slug, refresh=True)
+            row = _solve_point(g, base, settings, address, out / "points" / g.slug, progress)
+            store.add(row)
+            rows[g.slug] = row
+            bar.update(1)
+    finally:
+        bar.close()
+        if cluster is not None:
+            cluster.close()
+    if with_bound:      # not checkpointed here: the bound study keeps its own
+        rows = {slug: _with_bound(row) for slug, row in rows.items()}
+    result = collect([rows[g.slug] for g in points], settings, quick=quick,
+                     wall_s=time.perf_counter() - t0, n_solved=len(todo), cluster_startup_s=startup,
+                     scheduler="none: every point resumed" if not todo else scheduler or
+                     f"LocalCluster({engine.LOCAL_WORKERS} workers)")
+    if write:
+        result["files"] = write_outputs(result, out)
+    return result
+
+
+def _with_bound(row: MotorRow) -> MotorRow:
+    if row.get("bound") is not None:
+        return row
+    b = bound_candidate(row.point)
+    return row if b is None else replace(row, candidates=row.candidates + (b,))
+
+
+def _solve_point(g: GridPoint, base: OperatingPoint, settings: dict, scheduler, out: Path, progress) -> MotorRow:
+    t0 = time.perf_counter()
+    paper, wide = g.point(base, "paper"), g.point(base, "wide")
+    args = (settings["starts"], settings["seed"], settings["max_iter"], settings["explore_route"])
+    cands = [_z0_star(paper)]
+    # the paper's nine, checkpointed per network like the atlas
+    nine = [preset_network(n) for n in PRESETS]
+    store = AtlasStore(out / "nine.jsonl")
+    key = {n.name: result_key(n.name, paper, *args) for n in nine}
+    todo = [n for n in nine if key[n.name] not in store]
+    for res in engine._results(todo, (paper,) + args, scheduler, {}):
+        store.add(res)
+    cands.append(_candidate("nine", min((store.get(key[n.name]) for n in nine), key=_rank), paper))
+    for kind, pt in (("atlas-paper", paper), ("atlas-wide", wide)):
+        res = engine.run_atlas(max_reactive=settings["max_reactive"], starts=args[0], point=pt, scheduler=scheduler,
+                               out_dir=out / kind, progress=progress, seed=args[1], max_iter=args[2],
+                               write=False, explore_route=args[3])
+        cands.append(_candidate(kind, res.ranked()[0], pt))
+    return MotorRow(g, paper, tuple(cands), settings, time.perf_counter() - t0)
+
+
+__all__ = ["DEFAULT_OUT", "MotorStore", "QUICK_STARTS", "bound_candidate", "preset_network", "run_motor"]
