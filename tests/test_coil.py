@@ -157,3 +157,18 @@ def test_coil_on_the_cli_is_used_and_recorded(capsys):
     assert (out["coil_resistance_ohm"], out["coil_inductance_H"], out["motor_constant"]) == (0.3, 0.0, 0.9801)
     want = evaluate(QuarterCar(Netlist.parse("a-b:R")), {"R": 1.0}, Road())
     assert out["rms"]["DTL"] == pytest.approx(want.DTL, rel=1e-12)
+
+
+@pytest.mark.parametrize("route", ["accurate", "hybrid"])
+def test_the_accurate_routes_and_the_table2_problem_see_the_coil(route):
+    from formulations.h2.accurate import evaluator
+    from formulations.problems.table2 import table2_problem
+
+    v = Vehicle().with_coil(0.3, 0.0)
+    want = evaluate(QuarterCar(Netlist.parse("a-b:R")), {"R": 1.0}, ROAD, Vehicle())
+    var = evaluator(QuarterCar(Netlist.parse("a-b:R")), v, ROAD, route)([np.log(0.7)], 0).ravel()
+    np.testing.assert_allclose(np.sqrt(var), [want[k] for k in OUT], rtol=1e-9)
+    point = OperatingPoint.at(coil=(0.3, 0.0))
+    got = table2_problem("a-b:R", point).rms([np.log10(0.7)])
+    want = table2_problem("a-b:R", OperatingPoint.at()).rms([0.0])
+    _close(got, want, 1e-9)

@@ -128,7 +128,9 @@ def markdown(result: dict) -> str:
         f"corners, seed {s['seed']}" + (" (--quick: small grid, few starts)" if s["quick"] else "") + ".",
         "A design is **buildable** when it is feasible and no element ends on the box "
         "(ElementBox.at_bounds: within 1e-3 decades of a bound). Element values: electrical = mechanical "
-        "through the motor (L -> spring k/L, C -> inerter k C, R -> damper k/R).",
+        "through the motor (L -> spring k/L, C -> inerter k C, R -> damper k/R). The coil is in series: the "
+        "motor sees 1/(R_m + s L_m + 1/Y); the positive-real checks of the atlas are of the network's own Y "
+        "(the coil, R_m + s L_m, is positive real itself, so the admittance the motor sees is too).",
         "",
         "| k_t k_e | R_m (ohm) | L_m (H) | max damping k/R_m (N s/m) | " +
         " | ".join(LABELS[k] for k in CANDIDATES) + " | build |",

@@ -35,7 +35,7 @@ from .records import Candidate, GridPoint, MotorRow, grid
 
 DEFAULT_OUT = "results/motor"
 #: --quick: Sobol starts per network (full: the atlas default)
-QUICK_STARTS = 4
+QUICK_STARTS = 2
 MAX_REACTIVE = 3
 
 
