@@ -65,7 +65,7 @@ def test_an_interrupted_study_resumes_per_grid_point(tmp_path, monkeypatch):
     calls = []
     points = (GridPoint(1.0), GridPoint(1.0, 1.0))
     monkeypatch.setattr(run, "grid", lambda quick: points)
-    monkeypatch.setattr(run, "bound_candidate", lambda point: None)
+    monkeypatch.setattr(run, "bound_candidate", lambda point, **kw: None)
 
     def fake(g, base, settings, scheduler, out, progress):
         calls.append(g.slug)

@@ -20,7 +20,7 @@ from .records import CANDIDATES, LABELS, MotorRow
 
 def _order(row: MotorRow) -> list[str]:
     """Candidate kinds of a row, best first: feasible by J, then the rest."""
-    cands = [c for c in row.candidates]
+    cands = [c for c in row.candidates if c.kind != "bound"]     # a bound is not a network to rank
     return [c.kind for c in sorted(cands, key=lambda c: (not c.feasible, c.J if c.feasible else math.inf, c.kind))]
 
 
@@ -87,6 +87,8 @@ def collect(rows: list[MotorRow], settings: dict, quick: bool, wall_s: float, n_
 def _fmt_J(c) -> str:
     if not c:
         return "n/a"
+    if c["J"] is None and c.get("note", "").startswith("not computed"):
+        return "not computed"
     if c["J"] is None:
         v = c.get("violation")
         return "infeasible" + (f" (viol. {v:.2g})" if v is not None else "")

@@ -21,6 +21,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from formulations.atlas import AtlasNetwork
+from formulations.errors import InputError
 from formulations.model.netlist import Netlist
 from formulations.operating_point import OperatingPoint
 from formulations.paper.presets import PRESETS
@@ -74,28 +75,42 @@ def _z0_star(point: OperatingPoint) -> Candidate:
                      "mechanical damper: not connected to the motor, the same at every grid point")
 
 
-def bound_candidate(point: OperatingPoint, max_degree: int = 3):
-    """The positive-real bound of degree ``max_degree`` at ``point``, or None where it is not available.
+def bound_candidate(point: OperatingPoint, max_degree: int = 3, out_dir=None, scheduler: str | None = "sync"):
+    """The passive (positive-real) bound of McMillan degree ``max_degree`` at ``point``, as a :class:`Candidate`.
 
-    Hook for ``studies.bound.run_bound(max_degree=3, active=False, point=...)`` (another branch):
-    until that module exists this returns None and the table shows the column as not computed.
+    From ``studies.bound.run_bound(max_degree, active=False, point=...)`` (issue 11), which takes the
+    coil into account; None where that module is not installed. A point the bound refuses
+    (an :class:`InputError`) gives a candidate with no J and the reason in its note.
     """
     try:
-        from studies.bound import run_bound          # optional: lands with the bound study
+        from studies.bound import run_bound          # the bound study (issue 11)
     except ImportError:
         return None
-    res = run_bound(max_degree=max_degree, active=False, point=point)
-    return _bound_to_candidate(res, point, max_degree)
+    name = f"PR degree <= {max_degree}"
+    try:
+        res = run_bound(max_degree=max_degree, active=False, point=point, scheduler=scheduler, out_dir=out_dir,
+                        progress=False, write=False)
+    except InputError as exc:
+        return Candidate("bound", name, None, "none", False, None, None, {}, {}, point.motor_constant,
+                         f"not computed: {exc.args[0] if exc.args else exc}")
+    d = next((x for x in res.degrees if x.n == max_degree), None)
+    if d is None or d.J is None:
+        return Candidate("bound", name, None, "none", False, None, None, {}, {}, point.motor_constant,
+                         "no feasible admittance found")
+    adm = d.admittance.to_dict() if d.admittance is not None else {}
+    note = (f"branch {d.branch}, positive real: {d.positive_real}; Y(s) = "
+            f"({_poly(adm.get('num'))}) / ({_poly(adm.get('den'))})" if adm else f"branch {d.branch}")
+    return Candidate("bound", name, None, "none", True, float(d.J), None, {}, {}, point.motor_constant, note)
 
 
-def _bound_to_candidate(res, point: OperatingPoint, degree: int) -> Candidate:
-    d = res.to_dict() if hasattr(res, "to_dict") else dict(res)
-    per = d.get("per_degree") or d.get("degrees") or []
-    row = next((x for x in per if int(x.get("degree", -1)) == degree), per[-1] if per else {})
-    J = row.get("J")
-    return Candidate("bound", f"PR degree {degree}", None, "none (any PR admittance)", J is not None, J, None,
-                     {}, {}, point.motor_constant,
-                     f"admittance {row.get('admittance', '')}".strip())
+def _bound_available() -> bool:
+    import importlib.util
+    return importlib.util.find_spec("studies.bound") is not None
+
+
+def _poly(coeffs) -> str:
+    """Coefficients, highest power first, as a short text."""
+    return ", ".join(f"{float(c):.4g}" for c in coeffs) if coeffs else "?"
 
 
 def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPoint | None = None,
@@ -132,7 +147,7 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
         row = MotorRow(g, g.point(base), (), settings)
         (rows.__setitem__(g.slug, store.get(row.key())) if row.key() in store else todo.append(g))
     cluster, address, startup = None, scheduler, 0.0
-    if todo and scheduler is None:
+    if (todo or (with_bound and _bound_available())) and scheduler is None:
         from distributed import LocalCluster    # heavy: only a distributed run needs it
         ts = time.perf_counter()
         cluster = LocalCluster(n_workers=engine.LOCAL_WORKERS, threads_per_worker=1, processes=True,
@@ -147,12 +162,13 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
             store.add(row)
             rows[g.slug] = row
             bar.update(1)
+        if with_bound:      # not in motor.jsonl: the bound keeps its own checkpoint per grid point
+            rows = {slug: _with_bound(row, out / "points" / slug / "bound", address)
+                    for slug, row in rows.items()}
     finally:
         bar.close()
         if cluster is not None:
             cluster.close()
-    if with_bound:      # not checkpointed here: the bound study keeps its own
-        rows = {slug: _with_bound(row) for slug, row in rows.items()}
     result = collect([rows[g.slug] for g in points], settings, quick=quick,
                      wall_s=time.perf_counter() - t0, n_solved=len(todo), cluster_startup_s=startup,
                      scheduler="none: every point resumed" if not todo else scheduler or
@@ -162,10 +178,10 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
     return result
 
 
-def _with_bound(row: MotorRow) -> MotorRow:
+def _with_bound(row: MotorRow, out_dir, scheduler) -> MotorRow:
     if row.get("bound") is not None:
         return row
-    b = bound_candidate(row.point)
+    b = bound_candidate(row.point, out_dir=out_dir, scheduler=scheduler)
     return row if b is None else replace(row, candidates=row.candidates + (b,))
 
 
