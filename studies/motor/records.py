@@ -75,7 +75,7 @@ def practical(name: str, value_si: float, motor_constant: float) -> dict:
     """An element value in parts units and as the mechanical element it is through the motor.
 
     >>> practical("C1", 0.8, 0.9801)["mechanical"]
-    '0.784 kg'
+    '0.7841 kg'
     >>> practical("c", 1500.0, 0.9801)["electrical"]
     '-'
     """
