@@ -234,7 +234,7 @@ def plot(path, result: dict) -> Path:
         for r in rows:
             g = r["grid_point"]
             if g["coil_inductance_H"] > 0 and g["coil_resistance_ohm"] == rm:
-                for k in CANDIDATES:
+                for k in CANDIDATES[1:]:        # Z0* is the same damper: its line is already drawn
                     y = (r["candidates"].get(k) or {}).get("J")
                     if y is not None:
                         ax.semilogx([g["motor_constant"]], [y], marker=markers[k], mfc="none", color="k", ls="",
