@@ -91,3 +91,12 @@ def test_motor_command_refuses_the_options_it_varies(capsys):
     with pytest.raises(SystemExit) as e:
         main(["motor", "--coil", "-1,0"])
     assert e.value.code == 2
+
+
+def test_build_prefers_the_paper_box_then_fewer_elements_among_ties():
+    small = Candidate("atlas-paper", "N4", None, "paper", True, 0.80000, None,
+                      {"R": 0.5, "L1": 1e-3, "C1": 0.2}, {}, 1000.0)
+    big = Candidate("atlas-wide", "N5", None, "wide", True, 0.79999, None,
+                    {"R": 0.5, "L1": 1e-3, "C1": 200.0}, {}, 1000.0)          # 200 F: outside the paper's box
+    row = _row(GridPoint(1000.0), [_cand("Z0*", "Z0*", 0.9), small, big])
+    assert output._build(row)["network"] == "N4"

@@ -19,38 +19,63 @@ from .records import CANDIDATES, LABELS, MotorRow
 
 
 def _order(row: MotorRow) -> list[str]:
-    """Candidate kinds of a row, best first: feasible by J, then the rest."""
-    cands = [c for c in row.candidates if c.kind != "bound"]     # a bound is not a network to rank
-    return [c.kind for c in sorted(cands, key=lambda c: (not c.feasible, c.J if c.feasible else math.inf, c.kind))]
+    """The feasible candidate kinds of a row, best (lowest J) first; a bound is not a network to rank."""
+    cands = [c for c in row.candidates if c.kind != "bound" and c.feasible]
+    return [c.kind for c in sorted(cands, key=lambda c: (c.J, c.kind))]
+
+
+def _line(row: MotorRow) -> float:
+    z = row.get("Z0*")
+    return z.J * (1 - BEAT_RTOL) if z is not None and z.J is not None else math.inf
+
+
+def _beating(row: MotorRow) -> list:
+    """The networks (not Z0*, not the bound) that are feasible and beat Z0* by more than BEAT_RTOL."""
+    line = _line(row)
+    return [c for c in row.candidates if c.kind not in ("Z0*", "bound") and c.feasible and c.J < line]
 
 
 def _build(row: MotorRow) -> dict:
-    """What to build at this motor: the best buildable design that beats Z0*, else Z0*."""
+    """What to build at this motor: the best buildable design that beats Z0*, else Z0*.
+
+    Designs within BEAT_RTOL of the best buildable J are ties; among them the one with every value
+    inside the paper's box, then the one with fewest elements, is chosen.
+    """
     z = row.get("Z0*")
-    line = z.J * (1 - BEAT_RTOL) if z is not None and z.J is not None else math.inf
-    ok = [c for c in row.candidates if c.kind not in ("Z0*", "bound") and c.buildable and c.J < line]
+    ok = [c for c in _beating(row) if c.buildable]
     if ok:
-        best = min(ok, key=lambda c: c.J)
+        top = min(c.J for c in ok)
+        ties = [c for c in ok if c.J <= top * (1 + BEAT_RTOL)]
+        best = min(ties, key=lambda c: (len(_outside_paper_box(c.to_dict())), len(c.values), c.J))
+        outside = _outside_paper_box(best.to_dict())
         return {"kind": best.kind, "network": best.network, "J": best.J,
-                "gain_over_z0_star": (z.J - best.J) / z.J,
-                "why": f"{best.network} ({LABELS[best.kind]}) beats Z0* with no element on the box"}
-    beats = [c for c in row.candidates if c.kind not in ("Z0*", "bound") and c.feasible and c.J < line]
+                "gain_over_z0_star": (z.J - best.J) / z.J, "outside_paper_box": outside,
+                "why": f"{best.network} ({LABELS[best.kind]}) beats Z0* by {100 * (z.J - best.J) / z.J:.2f} % "
+                       "with no element on the box" +
+                       (f" (but {', '.join(outside)} outside the paper's box)" if outside else "")}
+    beats = _beating(row)
     why = ("no network beats Z0*" if not beats else
            "the networks that beat Z0* (" + ", ".join(f"{c.network}" for c in beats) +
            ") all have an element on the box")
     return {"kind": "Z0*", "network": "Z0*", "J": None if z is None else z.J, "gain_over_z0_star": 0.0,
-            "why": why + ": build the damper Z0*"}
+            "outside_paper_box": [], "why": why + ": build the damper Z0*"}
 
 
 def collect(rows: list[MotorRow], settings: dict, quick: bool, wall_s: float, n_solved: int,
             cluster_startup_s: float, scheduler: str) -> dict:
-    """The JSON-able result: the rows, each row's ranking and build verdict, and the overall verdicts."""
+    """The JSON-able result: the rows, each row's ranking and build verdict, and the overall verdicts.
+
+    The coil's effect is judged against the ideal motor (R_m = L_m = 0) of the same k_t k_e, on what
+    a designer acts on: whether any network still beats Z0*, the order of the *feasible* candidates,
+    and the best network of each kind where both motors have a feasible one.
+    """
     table = []
     for row in rows:
         g = row.grid_point
         table.append({"grid_point": g.to_dict(), "slug": g.slug, "operating_point": row.point.to_dict(),
                       "candidates": {c.kind: c.to_dict() for c in row.candidates},
-                      "ranking": _order(row), "build": _build(row), "wall_s": row.wall_s})
+                      "ranking": _order(row), "beats_z0_star": [c.kind for c in _beating(row)],
+                      "build": _build(row), "wall_s": row.wall_s})
     ideal = {r["grid_point"]["motor_constant"]: r for r in table
              if r["grid_point"]["coil_resistance_ohm"] == 0 and r["grid_point"]["coil_inductance_H"] == 0}
     changes = []
@@ -59,27 +84,38 @@ def collect(rows: list[MotorRow], settings: dict, quick: bool, wall_s: float, n_
         ref = ideal.get(g["motor_constant"])
         if ref is None or ref is r:
             continue
-        best_net = {k: (r["candidates"].get(k) or {}).get("network") for k in ("atlas-paper", "atlas-wide", "nine")}
-        ref_net = {k: (ref["candidates"].get(k) or {}).get("network") for k in best_net}
+        kinds = ("nine", "atlas-paper", "atlas-wide")
+        both = [k for k in kinds if (r["candidates"].get(k) or {}).get("feasible")
+                and (ref["candidates"].get(k) or {}).get("feasible")]
+        moved = {k: [ref["candidates"][k]["network"], r["candidates"][k]["network"]] for k in both
+                 if ref["candidates"][k]["network"] != r["candidates"][k]["network"]}
         changes.append({"slug": r["slug"], "against": ref["slug"], "ranking": r["ranking"],
-                        "ideal_ranking": ref["ranking"], "ranking_changes": r["ranking"] != ref["ranking"],
-                        "best_networks": best_net, "ideal_best_networks": ref_net,
-                        "best_network_changes": {k: best_net[k] != ref_net[k] for k in best_net}})
-    any_change = any(c["ranking_changes"] or any(c["best_network_changes"].values()) for c in changes)
-    has_bound = any("bound" in r["candidates"] for r in table)
+                        "ideal_ranking": ref["ranking"],
+                        "ranking_changes": r["ranking"] != ref["ranking"],
+                        "networks_beat_z0_star": bool(r["beats_z0_star"]),
+                        "ideal_networks_beat_z0_star": bool(ref["beats_z0_star"]),
+                        "best_network_changes": moved,
+                        "J_change": {k: r["candidates"][k]["J"] - ref["candidates"][k]["J"] for k in both}})
+    bound_notes = sorted({(r["candidates"].get("bound") or {}).get("note", "") for r in table
+                          if (r["candidates"].get("bound") or {}).get("J") is None and "bound" in r["candidates"]})
+    n_bound = sum(1 for r in table if (r["candidates"].get("bound") or {}).get("J") is not None)
     return jsonable({
         "rows": table, "coil_changes": changes,
         "verdicts": {
             "ranking_changes_with_coil": any(c["ranking_changes"] for c in changes),
-            "best_network_changes_with_coil": any(any(c["best_network_changes"].values()) for c in changes),
-            "anything_changes_with_coil": any_change,
+            "z0_star_verdict_changes_with_coil": any(c["networks_beat_z0_star"] != c["ideal_networks_beat_z0_star"]
+                                                     for c in changes),
+            "best_network_changes_with_coil": any(c["best_network_changes"] for c in changes),
             "buildable_networks_beating_z0_star": sorted({r["build"]["network"] for r in table
                                                           if r["build"]["kind"] != "Z0*"}),
-            "bound_column": "filled" if has_bound else
-            "not computed: studies.bound.run_bound is not available on this branch (hook: "
-            "studies.motor.run.bound_candidate)",
+            "bound_points": n_bound,
+            "bound_column": (f"filled at {n_bound} of {len(table)} grid points" if n_bound else "not computed") +
+            ("; elsewhere " + " / ".join(bound_notes) if bound_notes else "") +
+            ("" if any("bound" in r["candidates"] for r in table) else
+             " (studies.bound is not available: hook studies.motor.run.bound_candidate)"),
         },
         "settings": {**settings, "quick": quick}, "wall_s": wall_s, "n_solved": n_solved,
+        "solve_s_total": sum(r.wall_s for r in rows),
         "cluster_startup_s": cluster_startup_s, "scheduler": scheduler,
     })
 
@@ -107,7 +143,8 @@ def _outside_paper_box(c) -> list[str]:
 
 def _values(c) -> str:
     if not c or not c["values"]:
-        return c.get("note", "") if c else ""
+        note = c.get("note", "") if c else ""
+        return note[len("not computed: "):] if note.startswith("not computed: ") else note
     ends, outside = c["at_bounds"], _outside_paper_box(c)
     parts = []
     for n, p in c["practical"].items():
@@ -162,17 +199,22 @@ def markdown(result: dict) -> str:
         lines.append("")
     v = result["verdicts"]
     lines += ["## Reading", ""]
-    lines.append("* With a coil the ranking of the candidates **" +
+    lines.append("* Against the ideal motor of the same k_t k_e, a coil **" +
+                 ("changes" if v["z0_star_verdict_changes_with_coil"] else "does not change") +
+                 "** whether any network beats Z0*, the order of the feasible candidates **" +
                  ("changes" if v["ranking_changes_with_coil"] else "does not change") +
-                 "** against the ideal motor of the same k_t k_e, and the best network of the atlas or of the nine **" +
+                 "**, and the best network of a kind (where both motors have a feasible one) **" +
                  ("changes" if v["best_network_changes_with_coil"] else "does not change") + "**.")
     for ch in result["coil_changes"]:
-        moved = [k for k, b in ch["best_network_changes"].items() if b]
-        lines.append(f"  - {ch['slug']} vs {ch['against']}: ranking {' < '.join(ch['ranking'])} "
-                     f"(ideal {' < '.join(ch['ideal_ranking'])})" +
-                     (f"; best network changes in {', '.join(moved)}: " +
-                      ", ".join(f"{ch['ideal_best_networks'][k]} -> {ch['best_networks'][k]}" for k in moved)
-                      if moved else "; same best networks"))
+        beat = "networks beat Z0*" if ch["networks_beat_z0_star"] else "no network beats Z0*"
+        was = "networks beat Z0*" if ch["ideal_networks_beat_z0_star"] else "no network beats Z0*"
+        text = (f"  - {ch['slug']} vs {ch['against']}: {beat} (ideal: {was}); feasible order "
+                f"{' < '.join(ch['ranking']) or 'none'} (ideal {' < '.join(ch['ideal_ranking'])})")
+        if ch["J_change"]:
+            text += "; J change " + ", ".join(f"{k} {d:+.4f}" for k, d in ch["J_change"].items())
+        if ch["best_network_changes"]:
+            text += "; best network " + ", ".join(f"{k}: {a} -> {b}" for k, (a, b) in ch["best_network_changes"].items())
+        lines.append(_cell(text).replace("\\|", "|"))
     for r in result["rows"]:
         g, z = r["grid_point"], r["candidates"].get("Z0*")
         if g["coil_resistance_ohm"] > 0 and z is not None:
@@ -184,8 +226,9 @@ def markdown(result: dict) -> str:
         "where a buildable network beats Z0* (per row above): " + ", ".join(nets) if nets else
         "at no grid point does a buildable network beat Z0*: build the damper Z0*") + ".")
     lines.append(f"* Bound column: {v['bound_column']}.")
-    lines += ["", f"Wall time {result['wall_s']:.0f} s ({result['n_solved']} grid points solved, the rest resumed; "
-              f"scheduler {result['scheduler']})."]
+    lines += ["", f"Wall time of this invocation {result['wall_s']:.0f} s ({result['n_solved']} grid points solved, the "
+              f"rest resumed; scheduler {result['scheduler']}); the grid points' own solve times add up to "
+              f"{result['solve_s_total']:.0f} s (the bound column not included)."]
     return "\n".join(lines) + "\n"
 
 
