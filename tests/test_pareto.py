@@ -252,7 +252,7 @@ def test_formulations_do_not_import_solvers_or_studies():
 # ------------------------------------------------------------------ typed results and the report
 def test_front_to_dict_has_the_keys_of_the_json(z7, conventional):
     provenance = {"network", "netlist", "speed_m_s", "noise_intensity", "baseline_damping_Ns_per_m",
-                  "motor_constant", "operating_point"}
+                  "motor_constant", "coil_resistance_ohm", "coil_inductance_H", "operating_point"}
     common = provenance | {"label", "method", "names", "baseline_rms", "points", "n_dominated", "n_infeasible",
                            "paper_point", "evaluations", "wall_s", "hypervolume", "reference_point", "settings"}
     assert set(z7.to_dict()) == common | {"anchors", "eps_grid", "dominance"}
