@@ -286,8 +286,12 @@ def plot(path, result: dict) -> Path:
         ax.set_xlabel("motor constant k_t k_e (N/A V s/m)")
         ax.grid(True, which="both", lw=0.3)
     axes[0, 0].set_ylabel("J = DTL / DTL_pas (infeasible omitted)")
-    axes[0, -1].legend(fontsize=6)
-    fig.tight_layout()
+    handles = {}
+    for ax in axes[0]:
+        for h, label in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(label, h)
+    fig.tight_layout(rect=(0, 0.16, 1, 1))
+    fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=4, fontsize=7, frameon=False)
     path = Path(path)
     fig.savefig(path, dpi=120)
     plt.close(fig)
