@@ -28,6 +28,7 @@ from . import bench
 from . import table2 as t2
 from .atlas import run_atlas
 from .bound import run_bound
+from .motor import run_motor
 from .options import dumps, jsonable
 from .pareto import all_fronts
 from .report import render
@@ -179,6 +180,12 @@ def section_bound(s: Study) -> dict:
     return _relative({"runs": runs}, s.out)
 
 
+def section_motor(s: Study) -> dict:
+    """The motor study (:mod:`studies.motor`): the quick budget runs its small grid with few starts."""
+    d = s.out / "motor"
+    return _relative(run_motor(quick=s.budget == "quick", point=s.point, out_dir=d, progress=s.progress), s.out)
+
+
 #: the sections in the order they run and the report follows
 SECTIONS = (
     ("calibration", section_calibration),
@@ -190,6 +197,7 @@ SECTIONS = (
     ("analyses", section_analyses),
     ("atlas", section_atlas),
     ("bound", section_bound),
+    ("motor", section_motor),
 )
 SECTION_NAMES = tuple(name for name, _ in SECTIONS)
 
