@@ -49,7 +49,7 @@ from functools import lru_cache
 import numpy as np
 
 from formulations.bound.form import scaled_realisation
-from formulations.bound.spec import FREQUENCY_SCALE_RAD_S, BoundSpec
+from formulations.bound.spec import BRANCHES, FREQUENCY_SCALE_RAD_S, BoundSpec
 from formulations.errors import InputError
 from formulations.model.circuit import NUMPY
 from formulations.model.netlist import Netlist
@@ -68,6 +68,19 @@ def plant_model() -> QuarterCar:
 def admittance_scale(point: OperatingPoint) -> float:
     """Y0 = baseline damping / (k_t k_e) in siemens: the paper's conventional damper as an admittance."""
     return point.baseline_damping_Ns_per_m / point.motor_constant
+
+
+def branches_at(degree: int, point: OperatingPoint) -> tuple[str, ...]:
+    """The branches a degree has at this motor: none but ``"proper"`` at degree 0, and none but
+    ``"proper"`` behind a purely resistive coil (see :func:`check_spec`).
+
+    Examples
+    --------
+    >>> branches_at(2, OperatingPoint.at()), branches_at(2, OperatingPoint.at(coil=(0.1, 0.0)))
+    (('proper', 'improper'), ('proper',))
+    """
+    R_m, L_m = point.coil
+    return ("proper",) if degree == 0 or (L_m == 0 and R_m > 0) else BRANCHES
 
 
 def check_spec(spec: BoundSpec, point: OperatingPoint) -> None:

@@ -222,6 +222,9 @@ class QuarterCar:
         >>> Bp.shape, Cp.shape, round(1 / float(Dp[0, 0]), 9)   # a force accelerates the body by F / m_s
         ((7, 1), (1, 7), 320.0)
         """
+        if vehicle.has_coil and self.network is not None:
+            # the port sits on the ideal circuit's nodes; a coil is part of what is connected to the port
+            raise ValueError("port_state_space needs a coil-free vehicle (Vehicle.with_coil(0, 0))")
         circ = self.circuit
         if self.conserved.shape[1]:
             # the port force could excite a deflated conserved mode; no loop used with a port has one
