@@ -49,8 +49,8 @@ def test_names_and_spec_errors():
         BoundSpec(0, "improper")
     with pytest.raises(InputError):
         BoundSpec(-1)
-    with pytest.raises(InputError, match="improper"):
-        bound_problem(BoundSpec(2, "improper"), POINT.replace(coil=(0.1, 0.0)))
+    with pytest.raises(InputError, match="BoundSpec"):
+        bound_problem(2, POINT)
 
 
 @pytest.mark.parametrize("speed", [10.0, 20.0, 30.0])
@@ -127,7 +127,7 @@ def test_pole_at_infinity_is_the_parallel_rc_netlist():
 
 
 @pytest.mark.parametrize("R_m,L_m,improper", [(0.05, 0.0, False), (0.05, 2e-3, False), (0.0, 2e-3, False),
-                                               (0.05, 2e-3, True)])
+                                               (0.05, 2e-3, True), (0.05, 0.0, True)])
 def test_coil_port_is_the_series_netlist(R_m, L_m, improper):
     # network Y = D (an impedance 1/D, plus l_inf s in the improper branch) in series with the coil:
     # the electrical series R (+ L) of the netlist a-x:R x-b:L on a coil-free vehicle
@@ -137,7 +137,9 @@ def test_coil_port_is_the_series_netlist(R_m, L_m, improper):
     Y0 = p.admittance_scale_S
     D, l_inf = 800.0, 1e-3
     x = [np.sqrt(Y0 / D)] + ([np.sqrt(l_inf * Y0 * FREQUENCY_SCALE_RAD_S)] if improper else [])
-    R, L = R_m + 1.0 / D, L_m + (l_inf if improper else 0.0)
+    # behind a resistive-only coil the improper branch keeps 1e-9 H of series inductance fixed
+    floor = 1e-9 if improper and L_m == 0 else 0.0
+    R, L = R_m + 1.0 / D, L_m + (l_inf + floor if improper else 0.0)
     plain = POINT.vehicle
     if L > 0:
         ref = evaluate(QuarterCar(Netlist.parse("a-x:R x-b:L")), {"R": R, "L": L}, point.road, plain)
@@ -148,7 +150,8 @@ def test_coil_port_is_the_series_netlist(R_m, L_m, improper):
         assert got[k] == pytest.approx(ref[k], rel=1e-10)
     y = p.admittance(x)   # the network's own Y, before the coil
     np.testing.assert_allclose(y.response([0.0, 10.0, 100.0]),
-                               1.0 / (1.0 / D + l_inf * 1j * np.array([0.0, 10.0, 100.0]) * improper), rtol=1e-12)
+                               1.0 / (1.0 / D + (l_inf + floor) * 1j * np.array([0.0, 10.0, 100.0]) * improper),
+                               rtol=1e-12)
 
 
 def test_coefficients_of_a_degree_one_admittance():

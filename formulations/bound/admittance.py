@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from formulations.bound.form import scaled_realisation
-from formulations.bound.loop import admittance_scale, check_spec
+from formulations.bound.loop import admittance_scale, check_spec, series_inductance_floor_H
 from formulations.bound.spec import FREQUENCY_SCALE_RAD_S, BoundSpec
 from formulations.operating_point import OperatingPoint
 
@@ -177,7 +177,8 @@ def admittance(spec: BoundSpec, x, point: OperatingPoint) -> OptimalAdmittance:
         return OptimalAdmittance.from_state_space(w0 * A_h, w0 * B_h, Y0 * C_h, Y0 * float(D_h), Y0 * float(b_h) / w0)
     # the form is the impedance Z = 1/Y
     Z0 = 1.0 / Y0
-    A, B, C, S, l_inf = w0 * A_h, w0 * B_h, Z0 * C_h, Z0 * float(D_h), Z0 * float(b_h) / w0
+    A, B, C, S = w0 * A_h, w0 * B_h, Z0 * C_h, Z0 * float(D_h)
+    l_inf = series_inductance_floor_H(spec, point) + Z0 * float(b_h) / w0
     z_num, z_den = _transfer(A, B, C, S, l_inf)
     lead = z_num[0]
     num, den = z_den / lead, z_num / lead

@@ -30,12 +30,17 @@ where ``D_port`` is the outputs' direct response to the force (the body accelera
   - L_m > 0: states (i, x) with ``(L_m + l_inf) i' = v_rel - (R_m + S) i - C x``,
     ``x' = A x + B i``, ``y = i``; the improper branch is ``l_inf = beta^2 >= 0`` (an inductor in
     series, never singular since L_m > 0). Its Y has a zero at infinity.
-  - L_m = 0, R_m > 0: ``Y_t = (R_m + Z)^-1`` as a proper system with feedthrough
-    ``1/(R_m + S)`` (``A - B C/(R_m + S)``, ...). Only the proper branch exists: an impedance
-    pole at infinity (l_inf s, i.e. Y with a zero at infinity) would make the series
-    combination improper in Z and is reached only as a limit; the improper spec raises
-    :class:`~formulations.errors.InputError`. The Y with a pole at infinity (a capacitor across
-    the terminals) is the proper impedance with S = 0 and is in the proper branch.
+  - L_m = 0, R_m > 0, proper branch: ``Y_t = (R_m + Z)^-1`` as a proper system with feedthrough
+    ``1/(R_m + S)`` (``A - B C/(R_m + S)``, ...). The Y with a pole at infinity (a capacitor across
+    the terminals) is the proper impedance with S = 0 and is in this branch.
+  - L_m = 0, R_m > 0, improper branch (an impedance pole at infinity: a series inductor, Y with a
+    zero at infinity): as for L_m > 0, with the network's series inductance
+    ``MIN_SERIES_INDUCTANCE_H + l_inf`` in place of ``L_m + l_inf``. The floor (1e-9 H, the
+    paper's smallest inductor) keeps the current state's inductance away from 0, where the state
+    equation is singular; a smaller residue at infinity is a limit of the proper branch. Without
+    this branch the optimum that uses the coil's own resistance as its damper (R_m in series with
+    a series L-C network) is out of reach: at k_t k_e = 1000, R_m = 1 ohm the proper branch of
+    degree 3 stopped 1e-4 above the atlas network ``L1 + C1 + (R | L2)``.
 
 The port states are balanced by a constant diagonal similarity (it leaves every RMS unchanged):
 without it the couplings ``kk B_port C_p`` and ``B_p C_port`` differ by ~Y0 kk / w0 ~ 90, which
@@ -70,26 +75,31 @@ def admittance_scale(point: OperatingPoint) -> float:
     return point.baseline_damping_Ns_per_m / point.motor_constant
 
 
+#: the improper branch behind a purely resistive coil: least series inductance of the network, H
+MIN_SERIES_INDUCTANCE_H = 1e-9
+
+
 def branches_at(degree: int, point: OperatingPoint) -> tuple[str, ...]:
-    """The branches a degree has at this motor: none but ``"proper"`` at degree 0, and none but
-    ``"proper"`` behind a purely resistive coil (see :func:`check_spec`).
+    """The branches a degree has: ``"proper"`` only at degree 0, both above.
 
     Examples
     --------
-    >>> branches_at(2, OperatingPoint.at()), branches_at(2, OperatingPoint.at(coil=(0.1, 0.0)))
-    (('proper', 'improper'), ('proper',))
+    >>> branches_at(0, OperatingPoint.at()), branches_at(2, OperatingPoint.at(coil=(0.1, 0.0)))
+    (('proper',), ('proper', 'improper'))
     """
+    return ("proper",) if degree == 0 else BRANCHES
+
+
+def series_inductance_floor_H(spec: BoundSpec, point: OperatingPoint) -> float:
+    """The part of the network's series inductance the form does not vary (see the module notes)."""
     R_m, L_m = point.coil
-    return ("proper",) if degree == 0 or (L_m == 0 and R_m > 0) else BRANCHES
+    return MIN_SERIES_INDUCTANCE_H if spec.improper and L_m == 0 and R_m > 0 else 0.0
 
 
 def check_spec(spec: BoundSpec, point: OperatingPoint) -> None:
-    """Raise InputError for a spec the operating point's motor cannot host."""
-    R_m, L_m = point.coil
-    if spec.improper and L_m == 0 and R_m > 0:
-        raise InputError("with a purely resistive motor coil (L_m = 0, R_m > 0) the impedance form has no "
-                         "improper branch: a network whose impedance has a pole at infinity (a series "
-                         "inductor) is reached only as a limit of the proper branch; use branch 'proper'")
+    """Raise InputError for a spec the operating point cannot host (none so far: a hook for checks)."""
+    if not isinstance(spec, BoundSpec):
+        raise InputError(f"spec must be a BoundSpec, got {type(spec).__name__}")
 
 
 def _matrix(rows, n_rows: int, n_cols: int, ops):
@@ -122,11 +132,12 @@ def port_system(spec: BoundSpec, theta, point: OperatingPoint, ops=NUMPY, balanc
         return (_matrix(A, n, n, ops), _matrix(B, n, 1, ops), _matrix(C, 1, n, ops), Y0 * D_h, Y0 * b_h / w0)
     Z0 = 1.0 / Y0
     d = R_m + Z0 * D_h
-    if L_m > 0:
-        Lt = L_m + Z0 * b_h / w0
-        # i scaled by sigma, x by sigma * tau (a diagonal similarity, from the nominal L_m)
-        sigma = math.sqrt(kk * L_m) if balance else 1.0
-        tau = math.sqrt(Z0 / (w0 * L_m)) if balance else 1.0
+    L_fixed = L_m + series_inductance_floor_H(spec, point)
+    if L_fixed > 0:
+        Lt = L_fixed + Z0 * b_h / w0
+        # i scaled by sigma, x by sigma * tau (a diagonal similarity, from the nominal inductance)
+        sigma = math.sqrt(kk * L_fixed) if balance else 1.0
+        tau = math.sqrt(Z0 / (w0 * L_fixed)) if balance else 1.0
         A = [[-d / Lt] + [-Z0 * C_h[k] / Lt * tau for k in range(n)]]
         A += [[w0 * B_h[i] / tau] + [w0 * A_h[i][k] for k in range(n)] for i in range(n)]
         B = [[sigma / Lt]] + [[0.0] for _ in range(n)]
@@ -158,4 +169,5 @@ def closed_loop(spec: BoundSpec, theta, point: OperatingPoint, ops=NUMPY):
     return A, B, C
 
 
-__all__ = ["PLANT_NETLIST", "admittance_scale", "check_spec", "closed_loop", "plant_model", "port_system"]
+__all__ = ["MIN_SERIES_INDUCTANCE_H", "PLANT_NETLIST", "admittance_scale", "branches_at", "check_spec",
+           "series_inductance_floor_H", "closed_loop", "plant_model", "port_system"]

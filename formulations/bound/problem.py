@@ -72,8 +72,7 @@ class BoundProblem:
     Raises
     ------
     formulations.InputError
-        ``spec`` is not a :class:`BoundSpec`, or the spec does not exist at this motor (the
-        improper branch with a coil resistance but no coil inductance).
+        ``spec`` is not a :class:`BoundSpec`.
 
     Examples
     --------
@@ -86,8 +85,6 @@ class BoundProblem:
     """
 
     def __init__(self, spec: BoundSpec, point: OperatingPoint):
-        if not isinstance(spec, BoundSpec):
-            raise InputError(f"spec must be a BoundSpec, got {type(spec).__name__}")
         check_spec(spec, point)
         self.spec, self.point = spec, point
         self.names = form.parameter_names(spec)
