@@ -65,7 +65,6 @@ def test_an_interrupted_study_resumes_per_grid_point(tmp_path, monkeypatch):
     calls = []
     points = (GridPoint(1.0), GridPoint(1.0, 1.0))
     monkeypatch.setattr(run, "grid", lambda quick: points)
-    monkeypatch.setattr(run, "bound_candidate", lambda point, **kw: None)
 
     def fake(g, base, settings, scheduler, out, progress):
         calls.append(g.slug)
@@ -76,8 +75,8 @@ def test_an_interrupted_study_resumes_per_grid_point(tmp_path, monkeypatch):
 
     monkeypatch.setattr(run, "_solve_point", fake)
     with pytest.raises(KeyboardInterrupt):
-        run.run_motor(quick=True, scheduler="sync", out_dir=tmp_path, progress=False)
-    res = run.run_motor(quick=True, scheduler="sync", out_dir=tmp_path, progress=False)
+        run.run_motor(quick=True, scheduler="sync", out_dir=tmp_path, progress=False, with_bound=False)
+    res = run.run_motor(quick=True, scheduler="sync", out_dir=tmp_path, progress=False, with_bound=False)
     assert calls == [points[0].slug, points[1].slug, points[1].slug]
     assert res["n_solved"] == 1 and len(res["rows"]) == 2
     assert all((tmp_path / f"motor.{ext}").exists() for ext in ("md", "json", "csv", "png"))

@@ -110,9 +110,7 @@ def collect(rows: list[MotorRow], settings: dict, quick: bool, wall_s: float, n_
                                                           if r["build"]["kind"] != "Z0*"}),
             "bound_points": n_bound,
             "bound_column": (f"filled at {n_bound} of {len(table)} grid points" if n_bound else "not computed") +
-            ("; elsewhere " + " / ".join(bound_notes) if bound_notes else "") +
-            ("" if any("bound" in r["candidates"] for r in table) else
-             " (studies.bound is not available: hook studies.motor.run.bound_candidate)"),
+            ("; elsewhere " + " / ".join(bound_notes) if bound_notes else ""),
         },
         "settings": {**settings, "quick": quick}, "wall_s": wall_s, "n_solved": n_solved,
         "solve_s_total": sum(r.wall_s for r in rows),

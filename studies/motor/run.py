@@ -31,6 +31,7 @@ from ..atlas import engine
 from ..atlas.record import result_key
 from ..atlas.solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, MAX_ITER
 from ..atlas.store import AtlasStore
+from ..bound.engine import run_bound
 from ..store import JsonlStore
 from .records import Candidate, GridPoint, MotorRow, grid
 
@@ -78,14 +79,9 @@ def _z0_star(point: OperatingPoint) -> Candidate:
 def bound_candidate(point: OperatingPoint, max_degree: int = 3, out_dir=None, scheduler: str | None = "sync"):
     """The passive (positive-real) bound of McMillan degree ``max_degree`` at ``point``, as a :class:`Candidate`.
 
-    From ``studies.bound.run_bound(max_degree, active=False, point=...)`` (issue 11), which takes the
-    coil into account; None where that module is not installed. A point the bound refuses
-    (an :class:`InputError`) gives a candidate with no J and the reason in its note.
+    From :func:`studies.bound.run_bound` (``active=False``), which takes the coil into account. A
+    point the bound refuses (an :class:`InputError`) gives a candidate with no J and the reason in its note.
     """
-    try:
-        from studies.bound import run_bound          # the bound study (issue 11)
-    except ImportError:
-        return None
     name = f"PR degree <= {max_degree}"
     try:
         res = run_bound(max_degree=max_degree, active=False, point=point, scheduler=scheduler, out_dir=out_dir,
@@ -101,11 +97,6 @@ def bound_candidate(point: OperatingPoint, max_degree: int = 3, out_dir=None, sc
     note = (f"branch {d.branch}, positive real: {d.positive_real}; Y(s) = "
             f"({_poly(adm.get('num'))}) / ({_poly(adm.get('den'))})" if adm else f"branch {d.branch}")
     return Candidate("bound", name, None, "none", True, float(d.J), None, {}, {}, point.motor_constant, note)
-
-
-def _bound_available() -> bool:
-    import importlib.util
-    return importlib.util.find_spec("studies.bound") is not None
 
 
 def _poly(coeffs) -> str:
@@ -130,7 +121,7 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
     scheduler
         ``None`` (one local cluster for the study), ``"tcp://HOST:PORT"`` or ``"sync"``.
     with_bound
-        Fill the positive-real bound column where :func:`bound_candidate` is available.
+        Fill the positive-real bound column (:func:`bound_candidate`).
     """
     from .output import collect, write_outputs
 
@@ -147,7 +138,7 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
         row = MotorRow(g, g.point(base), (), settings)
         (rows.__setitem__(g.slug, store.get(row.key())) if row.key() in store else todo.append(g))
     cluster, address, startup = None, scheduler, 0.0
-    if (todo or (with_bound and _bound_available())) and scheduler is None:
+    if (todo or with_bound) and scheduler is None:
         from distributed import LocalCluster    # heavy: only a distributed run needs it
         ts = time.perf_counter()
         cluster = LocalCluster(n_workers=engine.LOCAL_WORKERS, threads_per_worker=1, processes=True,
@@ -181,8 +172,7 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
 def _with_bound(row: MotorRow, out_dir, scheduler) -> MotorRow:
     if row.get("bound") is not None:
         return row
-    b = bound_candidate(row.point, out_dir=out_dir, scheduler=scheduler)
-    return row if b is None else replace(row, candidates=row.candidates + (b,))
+    return replace(row, candidates=row.candidates + (bound_candidate(row.point, out_dir=out_dir, scheduler=scheduler),))
 
 
 def _solve_point(g: GridPoint, base: OperatingPoint, settings: dict, scheduler, out: Path, progress) -> MotorRow:
