@@ -64,6 +64,9 @@ class RunRecord:
     ...                 RMS(1.3, 0.015, 1140.0), None, None, False, None, 3)
     >>> RunRecord.from_dict(rec.to_dict()) == rec
     True
+    >>> import json
+    >>> json.loads(json.dumps(rec.to_dict()))["baseline_rms"]["DTL"]
+    1140.0
     """
 
     network: str
@@ -102,6 +105,9 @@ class RunRecord:
         for f in fields(self):
             if f.name not in ("network", "netlist", "point", "extra"):
                 out[f.name] = getattr(self, f.name)
+        for name in ("rms", "baseline_rms"):      # plain dicts: json.dumps(rec.to_dict()) must work
+            value = getattr(self, name)
+            out[name] = None if value is None else dict(value)
         out["g"] = None if self.g is None else list(self.g)
         out["history"] = [list(h) for h in self.history]
         return {**self.extra, **out}
