@@ -16,6 +16,7 @@ from formulations.bound.form import scaled_realisation
 from formulations.bound.loop import admittance_scale, check_spec, series_inductance_floor_H
 from formulations.bound.spec import FREQUENCY_SCALE_RAD_S, BoundSpec
 from formulations.operating_point import OperatingPoint
+from formulations.passivity import check_coefficients
 
 #: relative size below which an Arnoldi vector counts as zero (a decoupled state)
 MINIMAL_TOL = 1e-10
@@ -135,8 +136,6 @@ class OptimalAdmittance:
 
     def verdict(self):
         """The project's positive-real verdict (KYP LMI, exact algebraic test, sweep) of num/den."""
-        from formulations.passivity import check_coefficients
-
         return check_coefficients(list(self.num), list(self.den))
 
     def to_dict(self) -> dict:

@@ -220,6 +220,7 @@ def bound_problem(spec: BoundSpec, point: OperatingPoint | None = None) -> Bound
 def _h2(spec: BoundSpec, point: OperatingPoint):
     import casadi as ca
 
+    # CasADi loads on first use (as in Table2.casadi_nlp): numpy-only users of the bound do not pay its import
     from formulations.h2.graph import CASADI, LyapunovH2
 
     theta = ca.SX.sym("theta", len(form.parameter_names(spec)))

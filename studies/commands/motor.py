@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from studies.atlas import engine, solve
 from studies.motor import run as motor
-from studies.options import add_operating_point_args, emit, int_at_least, operating_point_from
+from studies.options import UsageError, add_operating_point_args, emit, int_at_least, operating_point_from
 
 
 def register(sub):
@@ -39,7 +39,6 @@ def register(sub):
 
 
 def run(args):
-    from studies.options import UsageError
     if args.motor_constant is not None or args.coil is not None:
         raise UsageError("hmdv motor varies the motor constant and the coil itself: drop --motor-constant/--coil")
     point = operating_point_from(args)

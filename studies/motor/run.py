@@ -33,6 +33,7 @@ from ..atlas.solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, MAX_ITER
 from ..atlas.store import AtlasStore
 from ..bound.engine import run_bound
 from ..store import JsonlStore
+from .output import collect, write_outputs
 from .records import Candidate, GridPoint, MotorRow, grid
 
 DEFAULT_OUT = "results/motor"
@@ -123,8 +124,6 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
     with_bound
         Fill the positive-real bound column (:func:`bound_candidate`).
     """
-    from .output import collect, write_outputs
-
     t0 = time.perf_counter()
     base = point if point is not None else OperatingPoint.at()
     starts = (QUICK_STARTS if quick else DEFAULT_STARTS) if starts is None else int(starts)

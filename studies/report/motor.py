@@ -1,6 +1,8 @@
 """The report's motor section: the table and the reading of :mod:`studies.motor`, from the run's JSON."""
 from __future__ import annotations
 
+from studies.motor.output import markdown
+
 
 def motor_section(section: dict | None) -> str:
     """``## A real motor`` from the study's ``motor`` checkpoint (the JSON of :func:`studies.motor.run_motor`).
@@ -9,8 +11,6 @@ def motor_section(section: dict | None) -> str:
     """
     if not section or "rows" not in section:
         return ""
-    from studies.motor.output import markdown
-
     body = markdown(section).splitlines()
     # the study report's sections are level 2: the study's own title becomes one, its sub-headings level 3
     out = ["## A real motor: motor constant and coil (not in the paper)" if i == 0 else
