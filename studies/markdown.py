@@ -15,4 +15,15 @@ def table(rows, header) -> list[str]:
     return [cells(header), "|" + "---|" * len(header), *(cells(r) for r in rows)]
 
 
-__all__ = ["table"]
+def cell(x, spec: str) -> str:
+    """``x`` formatted by ``spec``, or ``-`` for a missing value.
+
+    Examples
+    --------
+    >>> cell(0.8960447, ".4f"), cell(None, ".4f")
+    ('0.8960', '-')
+    """
+    return "-" if x is None else format(x, spec)
+
+
+__all__ = ["cell", "table"]

@@ -15,6 +15,7 @@ from formulations.passivity import check_netlist
 from formulations.problems.retuned import best_damper
 from solvers import get_solver
 
+from .markdown import cell
 from .options import write_json
 from .problems import table2_problem
 from .records import RunRecord, run_key
@@ -190,17 +191,13 @@ def markdown(rows, star=None) -> str:
             v = r.passivity
             if v is not None:
                 lines.append(f"| {r.network} | {'yes' if v.positive_real else 'NO'} | "
-                             f"{'yes' if v.strictly else 'no'} | {_num(v.algebraic.min_even_poly, '.4g')} | "
-                             f"{_num(v.algebraic.at_omega, '.4g')} | {v.kyp.status} | "
-                             f"{_num(v.kyp.margin, '.2g')} | {'yes' if v.agree else 'NO: ' + v.reason} |")
+                             f"{'yes' if v.strictly else 'no'} | {cell(v.algebraic.min_even_poly, '.4g')} | "
+                             f"{cell(v.algebraic.at_omega, '.4g')} | {v.kyp.status} | "
+                             f"{cell(v.kyp.margin, '.2g')} | {'yes' if v.agree else 'NO: ' + v.reason} |")
         lines += ["", "min Re Y is exact (Sturm sequences on the even polynomial); the KYP margin is min Re Y over the "
                   "peak |Y| of the part left after splitting off poles on the axis, so networks that touch Re Y = 0 "
                   "show a margin of about 0."]
     return "\n".join(lines) + "\n"
-
-
-def _num(x, fmt: str) -> str:
-    return "-" if x is None else format(x, fmt)
 
 
 def _write_csv(path, rows):

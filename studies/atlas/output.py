@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..markdown import table as _table
+from ..markdown import cell, table as _table
 from ..options import write_json
 from .families import family_of
 from .result import AtlasResult
@@ -28,10 +28,6 @@ def write_outputs(result: AtlasResult, out_dir) -> dict[str, Path]:
     return paths
 
 
-def _fmt(x, spec=".6g") -> str:
-    return "-" if x is None else format(x, spec)
-
-
 def _values(values: dict) -> str:
     return ", ".join(f"{k}={v:.4g}" for k, v in values.items())
 
@@ -44,8 +40,8 @@ def write_csv(result: AtlasResult, path) -> Path:
         for rank, r in enumerate(result.ranked(), 1):
             rms = r.rms.to_dict() if r.rms is not None else {}
             w.writerow([rank, r.name, r.netlist, r.n_L, r.n_C, r.n_reactive, r.series_parallel, r.irreducible,
-                        r.paper_name or "", r.feasible, _fmt(r.J, ".10g"), _fmt(r.violation, ".6g"),
-                        *(_fmt(rms.get(k), ".8g") for k in ("BA", "SWS", "DTL")),
+                        r.paper_name or "", r.feasible, cell(r.J, ".10g"), cell(r.violation, ".6g"),
+                        *(cell(rms.get(k), ".8g") for k in ("BA", "SWS", "DTL")),
                         "; ".join(f"{k}={v:.8g}" for k, v in r.values.items()),
                         "; ".join(f"{k}={v}" for k, v in r.at_bounds.items()), r.reduces_to or "",
                         fam.get(r.name, ""), r.positive_real,
@@ -111,7 +107,7 @@ def markdown(result: AtlasResult) -> str:
                     ["mix", *head[1:]])
     lines += ["", "## The paper's nine", ""]
     paper = sorted((r for r in result.networks if r.paper_name), key=lambda r: r.paper_name)
-    lines += _table([[r.paper_name, f"`{r.name}`", _fmt(r.J, ".6f") if r.feasible else "infeasible",
+    lines += _table([[r.paper_name, f"`{r.name}`", cell(r.J, ".6f") if r.feasible else "infeasible",
                       f"`{r.reduces_to}`" if r.reduces_to else (r.infeasible_reason or "-")] for r in paper],
                     ["", "network", "J", "reduces to / why infeasible"])
     lines += ["", f"## Families ({len(result.families)} distinct optimal designs)", "",
@@ -135,8 +131,8 @@ def markdown(result: AtlasResult) -> str:
                        e["error"]] for r, e in broken], ["network", "netlist", "start", "x0 (log10)", "error"]))
     lines += ["", "## All networks ranked by J", ""]
     lines += _table([[str(i), f"`{r.name}`", str(r.n_L), str(r.n_C), "sp" if r.series_parallel else "bridge",
-                      "yes" if r.irreducible else "", _fmt(r.J, ".6f") if r.feasible else
-                      f"infeasible (violation {_fmt(r.violation, '.3g')})",
+                      "yes" if r.irreducible else "", cell(r.J, ".6f") if r.feasible else
+                      f"infeasible (violation {cell(r.violation, '.3g')})",
                       f"`{r.reduces_to}`" if r.reduces_to else (r.infeasible_reason or ""),
                       str(fam.get(r.name, "")), ", ".join(f"{k} {v}" for k, v in r.at_bounds.items())]
                      for i, r in enumerate(result.ranked(), 1)],

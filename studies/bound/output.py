@@ -8,7 +8,7 @@ import numpy as np
 
 from formulations.model.netlist import Netlist
 
-from ..markdown import table
+from ..markdown import cell, table
 from ..options import write_json
 from .result import BoundResult, DegreeBound
 
@@ -25,10 +25,6 @@ def write_outputs(result: BoundResult, out_dir) -> dict[str, Path]:
     paths["md"] = out / "bound.md"
     paths["md"].write_text(markdown(result))
     return paths
-
-
-def _f(x, spec=".6f") -> str:
-    return "-" if x is None else format(x, spec)
 
 
 def _pct(x) -> str:
@@ -70,8 +66,8 @@ def markdown(result: BoundResult) -> str:
         f"**Z0\\* (the retuned damper, c = {z.damping_Ns_per_m:.5g} N s/m): J = {z.J:.6f}.**",
         "",
         f"- solves: {t['solves']} ({result.n_solved} in this run, {result.n_resumed} resumed); IPOPT iterations per "
-        f"solve: mean {_f(t['iterations_per_solve'], '.1f')}, median {_f(t['iterations_median'], '.0f')}; "
-        f"solve time per solve {_f(t['solve_s_per_solve'], '.3f')} s; CasADi builds {t['build_s_total']:.1f} s",
+        f"solve: mean {cell(t['iterations_per_solve'], '.1f')}, median {cell(t['iterations_median'], '.0f')}; "
+        f"solve time per solve {cell(t['solve_s_per_solve'], '.3f')} s; CasADi builds {t['build_s_total']:.1f} s",
         f"- wall time {result.wall_s:.1f} s ({result.scheduler}, start-up {result.cluster_startup_s:.1f} s)",
         "",
         "## The bound and the active curve",
@@ -80,10 +76,10 @@ def markdown(result: BoundResult) -> str:
     rows = []
     for d in result.degrees:
         a = act.get(d.n)
-        rows.append([str(d.n), _f(d.J), _pct(None if d.J is None else d.J / z.J - 1), d.branch or "-",
+        rows.append([str(d.n), cell(d.J, ".6f"), _pct(None if d.J is None else d.J / z.J - 1), d.branch or "-",
                      {True: "yes", False: "**no**", None: "-"}[d.positive_real], f"{d.reached}/{d.n_starts}",
-                     _f(None if a is None else a.J), _pct(price_of_passivity(d, a)),
-                     _f(d.solves()["iterations_mean"], ".1f")])
+                     cell(None if a is None else a.J, ".6f"), _pct(price_of_passivity(d, a)),
+                     cell(d.solves()["iterations_mean"], ".1f")])
     lines += table(rows, ["n", "J bound", "vs Z0*", "branch", "positive real", "starts at best", "J active",
                           "price of passivity", "IPOPT it./solve"])
     lines += ["", "A start \"at best\" ends within 1e-4 of the degree's J. The price of passivity is "
@@ -120,14 +116,14 @@ def _atlas_lines(result: BoundResult) -> list[str]:
                     ", ".join(f"{k}={v:.4g}" for k, v in c.values.items())
             else:
                 what = "the bound's Y has " + "; ".join(c.differences)
-            rows.append([str(c.n), f"`{c.name}`" if c.name else "-", _f(c.J), _pct(c.gap), what])
+            rows.append([str(c.n), f"`{c.name}`" if c.name else "-", cell(c.J, ".6f"), _pct(c.gap), what])
         lines += [f"### Box `{box}`", ""]
         lines += table(rows, ["n", "best atlas network (<= n reactive)", "J", "gap", "element values / what is missing"])
         lines.append("")
     if result.paper_nine:
         bound = {d.n: d.J for d in result.degrees}
         lines += ["### The paper's nine at their Table 2 optimum", ""]
-        lines += table([[r["name"], r["box"], f"`{r['network']}`", str(r["n_reactive"]), _f(r["J"]),
+        lines += table([[r["name"], r["box"], f"`{r['network']}`", str(r["n_reactive"]), cell(r["J"], ".6f"),
                          _pct(None if r["J"] is None or bound.get(r["n_reactive"]) is None
                               else r["J"] / bound[r["n_reactive"]] - 1)] for r in result.paper_nine],
                        ["", "box", "network", "reactive", "J", "gap to the bound of that degree"])

@@ -2,6 +2,7 @@
 the atlas comes, per speed. Every number is read from the run's :meth:`BoundResult.to_dict`."""
 from __future__ import annotations
 
+from ..markdown import cell
 from .common import figures
 
 
@@ -22,10 +23,6 @@ def summary(bound: dict) -> dict:
     return {"speed_m_s": bound["operating_point"]["speed_m_s"], "z0_star_J": z, "rows": rows,
             "best": done[-1] if done else None, "wall_s": bound["wall_s"],
             "iterations_per_solve": bound["totals"]["iterations_per_solve"], "solves": bound["totals"]["solves"]}
-
-
-def _f(x, spec=".5f") -> str:
-    return "-" if x is None else format(x, spec)
 
 
 def _pct(x) -> str:
@@ -55,14 +52,14 @@ def bound_section(section: dict | None) -> str:
                          + ("" if b["active_J"] is None else
                             f", and the active suspension of that order J = {b['active_J']:.5f} (price of passivity "
                             f"{_pct(b['price_of_passivity'])})") + ". "
-                         f"{s['solves']} IPOPT solves, {_f(s['iterations_per_solve'], '.1f')} iterations per solve, "
+                         f"{s['solves']} IPOPT solves, {cell(s['iterations_per_solve'], '.1f')} iterations per solve, "
                          f"{s['wall_s']:.1f} s.")
         head = ["n", "J bound", "vs Z0*", "positive real", "J active", "price of passivity"]
         head += [f"best atlas ({b} box), gap" for b in boxes]
         lines += ["", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for r in s["rows"]:
-            cells = [str(r["n"]), _f(r["J"]), _pct(None if r["gain_over_z0_star"] is None else -r["gain_over_z0_star"]),
-                     {True: "yes", False: "no", None: "-"}[r["positive_real"]], _f(r["active_J"]),
+            cells = [str(r["n"]), cell(r["J"], ".5f"), _pct(None if r["gain_over_z0_star"] is None else -r["gain_over_z0_star"]),
+                     {True: "yes", False: "no", None: "-"}[r["positive_real"]], cell(r["active_J"], ".5f"),
                      _pct(r["price_of_passivity"])]
             for box in boxes:
                 c = r["atlas"].get(box)
