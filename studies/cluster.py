@@ -21,6 +21,14 @@ LOCAL_WORKERS = 2
 INTERRUPT_CLOSE_S = 3
 
 
+def start_local_cluster():
+    """A new ``distributed.LocalCluster`` of :data:`LOCAL_WORKERS` single-threaded worker processes."""
+    from distributed import LocalCluster  # heavy: only a distributed run needs it
+
+    return LocalCluster(n_workers=LOCAL_WORKERS, threads_per_worker=1, processes=True,
+                        dashboard_address=None, silence_logs=logging.ERROR)
+
+
 class TaskRunner:
     """Run batches of independent calls on ``scheduler``; the cluster starts at the first non-empty
     batch (a fully resumed run starts none) and closes with the runner.
@@ -43,12 +51,11 @@ class TaskRunner:
         return self.scheduler or f"LocalCluster({LOCAL_WORKERS} workers)"
 
     def _connect(self):
-        from distributed import Client, LocalCluster  # heavy: only a distributed run needs it
+        from distributed import Client  # heavy: only a distributed run needs it
 
         t0 = time.perf_counter()
         if self.scheduler is None:
-            self._cluster = LocalCluster(n_workers=LOCAL_WORKERS, threads_per_worker=1, processes=True,
-                                         dashboard_address=None, silence_logs=logging.ERROR)
+            self._cluster = start_local_cluster()
         self._client = Client(self._cluster if self._cluster is not None else self.scheduler)
         self.startup_s = time.perf_counter() - t0
 
@@ -92,4 +99,4 @@ class TaskRunner:
         self.close(INTERRUPT_CLOSE_S if exc_type is not None else None)
 
 
-__all__ = ["LOCAL_WORKERS", "TaskRunner"]
+__all__ = ["LOCAL_WORKERS", "TaskRunner", "start_local_cluster"]

@@ -23,6 +23,8 @@ from formulations.errors import InputError
 from formulations.operating_point import ElementBox, OperatingPoint
 from formulations.paper.data import TABLE2_SI
 
+from .cluster import LOCAL_WORKERS
+
 
 class UsageError(InputError):
     """Bad input on the command line: reported in one line, exit status 2."""
@@ -145,6 +147,13 @@ def values_from(args, netlist) -> dict[str, float]:
     if not getattr(args, "values", None):
         raise UsageError(f"give --values with every element ({', '.join(netlist.names)}) or --paper-values")
     return netlist.check_values(parse_values(args.values))
+
+
+def add_scheduler_arg(parser):
+    """``--scheduler ADDR``: where a study's Dask tasks run (:class:`studies.cluster.TaskRunner`)."""
+    parser.add_argument("--scheduler", default=None, metavar="ADDR",
+                        help="Dask scheduler tcp://HOST:PORT, or 'sync' for no Dask "
+                             f"(default: a local cluster of {LOCAL_WORKERS} worker processes)")
 
 
 def add_operating_point_args(parser, speed: bool = True, box: bool = False):

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from formulations.atlas import enumerate_networks
 from studies.atlas import engine, solve
-from studies.options import add_operating_point_args, emit, int_at_least, operating_point_from
+from studies.options import add_operating_point_args, add_scheduler_arg, emit, int_at_least, operating_point_from
 
 
 def register(sub):
@@ -30,9 +30,7 @@ def register(sub):
                         "the accurate hybrid route) or hybrid (every start accurate, about twice the time); "
                         f"default {solve.EXPLORE_ROUTE}")
     add_operating_point_args(p, box=True)
-    p.add_argument("--scheduler", default=None, metavar="ADDR",
-                   help="Dask scheduler tcp://HOST:PORT, or 'sync' for no Dask "
-                        f"(default: a local cluster of {engine.LOCAL_WORKERS} worker processes)")
+    add_scheduler_arg(p)
     p.add_argument("--out", default=engine.DEFAULT_OUT, metavar="DIR",
                    help=f"output directory (default {engine.DEFAULT_OUT})")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")

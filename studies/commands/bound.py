@@ -8,8 +8,7 @@ import tempfile
 
 from studies.bound import engine, solve
 from studies.bound.compare import load_atlas
-from studies.cluster import LOCAL_WORKERS
-from studies.options import (UsageError, add_operating_point_args, dumps, emit, int_at_least,
+from studies.options import (UsageError, add_operating_point_args, add_scheduler_arg, dumps, emit, int_at_least,
                              operating_point_from, parse_list)
 
 
@@ -41,9 +40,7 @@ def register(sub):
                    help=f"seed of the random starts (default {engine.DEFAULT_SEED})")
     p.add_argument("--max-iter", type=int_at_least(1), default=solve.MAX_ITER, metavar="N",
                    help=f"IPOPT iteration limit per start (default {solve.MAX_ITER})")
-    p.add_argument("--scheduler", default=None, metavar="ADDR",
-                   help="Dask scheduler tcp://HOST:PORT, or 'sync' for no Dask "
-                        f"(default: a local cluster of {LOCAL_WORKERS} worker processes)")
+    add_scheduler_arg(p)
     p.add_argument("--out", default=engine.DEFAULT_OUT, metavar="DIR", help=f"output directory (default {engine.DEFAULT_OUT})")
     p.add_argument("--bench", action="store_true",
                    help="benchmark: run afresh in a temporary folder (nothing resumed, nothing kept) and print the "

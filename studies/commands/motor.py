@@ -1,9 +1,10 @@
 """``hmdv motor``: the best networks with a real motor (motor constant, coil resistance and inductance)."""
 from __future__ import annotations
 
-from studies.atlas import engine, solve
+from studies.atlas import solve
 from studies.motor import run as motor
-from studies.options import UsageError, add_operating_point_args, emit, int_at_least, operating_point_from
+from studies.options import (UsageError, add_operating_point_args, add_scheduler_arg, emit, int_at_least,
+                             operating_point_from)
 
 
 def register(sub):
@@ -28,9 +29,7 @@ def register(sub):
                    help=f"IPOPT iteration limit per start (default {solve.MAX_ITER})")
     add_operating_point_args(p)
     p.add_argument("--no-bound", action="store_true", help="leave the positive-real bound column out")
-    p.add_argument("--scheduler", default=None, metavar="ADDR",
-                   help="Dask scheduler tcp://HOST:PORT, or 'sync' for no Dask "
-                        f"(default: a local cluster of {engine.LOCAL_WORKERS} worker processes)")
+    add_scheduler_arg(p)
     p.add_argument("--out", default=motor.DEFAULT_OUT, metavar="DIR",
                    help=f"output directory (default {motor.DEFAULT_OUT})")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")

@@ -9,7 +9,8 @@ from tqdm import tqdm
 from formulations.paper.presets import PRESETS
 from formulations.problems.pareto import pareto_problem
 from studies import pareto as P
-from studies.options import (UsageError, add_network_args, add_operating_point_args, emit, int_at_least,
+from studies.options import (UsageError, add_network_args, add_operating_point_args, add_scheduler_arg, emit,
+                             int_at_least,
                              network_from, operating_point_from)
 
 
@@ -35,8 +36,7 @@ def register(sub):
                    help="also run pymoo NSGA-II (population = --points) on the same problem and compare hypervolumes")
     p.add_argument("--peer-evals", type=int_at_least(1), default=None, metavar="N",
                    help="NSGA-II evaluations (default: 10 x the evaluations the IPOPT front used)")
-    p.add_argument("--scheduler", default=None, metavar="ADDR",
-                   help="Dask scheduler tcp://HOST:PORT, or 'sync' for no Dask (default: a local 2-worker cluster)")
+    add_scheduler_arg(p)
     p.add_argument("--out", default="results/pareto", metavar="DIR", help="output directory (default results/pareto)")
     p.add_argument("--no-progress", action="store_true", help="no progress bars on stderr")
     p.add_argument("--json", action="store_true", help="print one JSON object")

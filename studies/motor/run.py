@@ -12,7 +12,6 @@ grid point resumes network by network.
 """
 from __future__ import annotations
 
-import logging
 import math
 import time
 from dataclasses import replace
@@ -32,6 +31,7 @@ from ..atlas.record import result_key
 from ..atlas.solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, MAX_ITER
 from ..atlas.store import AtlasStore
 from ..bound.engine import run_bound
+from ..cluster import LOCAL_WORKERS, start_local_cluster
 from ..store import JsonlStore
 from .output import collect, write_outputs
 from .records import Candidate, GridPoint, MotorRow, grid
@@ -138,10 +138,8 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
         (rows.__setitem__(g.slug, store.get(row.key())) if row.key() in store else todo.append(g))
     cluster, address, startup = None, scheduler, 0.0
     if (todo or with_bound) and scheduler is None:
-        from distributed import LocalCluster    # heavy: only a distributed run needs it
         ts = time.perf_counter()
-        cluster = LocalCluster(n_workers=engine.LOCAL_WORKERS, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+        cluster = start_local_cluster()
         address, startup = cluster.scheduler_address, time.perf_counter() - ts
     bar = tqdm(total=len(points), initial=len(points) - len(todo), desc="motor", unit="point",
                disable=not progress, leave=False)
@@ -162,7 +160,7 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
     result = collect([rows[g.slug] for g in points], settings, quick=quick,
                      wall_s=time.perf_counter() - t0, n_solved=len(todo), cluster_startup_s=startup,
                      scheduler="none: every point resumed" if not todo else scheduler or
-                     f"LocalCluster({engine.LOCAL_WORKERS} workers)")
+                     f"LocalCluster({LOCAL_WORKERS} workers)")
     if write:
         result["files"] = write_outputs(result, out)
     return result
