@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from formulations.bound.form import scaled_realisation
-from formulations.bound.loop import admittance_scale, check_spec, series_inductance_floor_H
+from formulations.bound.loop import admittance_scale, series_inductance_floor_H
 from formulations.bound.spec import FREQUENCY_SCALE_RAD_S, BoundSpec
 from formulations.operating_point import OperatingPoint
 from formulations.passivity import check_coefficients
@@ -164,7 +164,6 @@ class OptimalAdmittance:
 
 def admittance(spec: BoundSpec, x, point: OperatingPoint) -> OptimalAdmittance:
     """The network admittance Y of the point ``x`` of ``spec`` (the coil and motor constant excluded)."""
-    check_spec(spec, point)
     A_h, B_h, C_h, D_h, b_h = scaled_realisation(spec, [float(v) for v in np.asarray(x, dtype=float)])
     n = spec.n_states
     A_h = np.array(A_h, dtype=float).reshape(n, n)

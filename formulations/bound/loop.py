@@ -55,7 +55,6 @@ import numpy as np
 
 from formulations.bound.form import scaled_realisation
 from formulations.bound.spec import BRANCHES, FREQUENCY_SCALE_RAD_S, BoundSpec
-from formulations.errors import InputError
 from formulations.model.circuit import NUMPY
 from formulations.model.netlist import Netlist
 from formulations.model.quartercar import QuarterCar
@@ -96,12 +95,6 @@ def series_inductance_floor_H(spec: BoundSpec, point: OperatingPoint) -> float:
     return MIN_SERIES_INDUCTANCE_H if spec.improper and L_m == 0 and R_m > 0 else 0.0
 
 
-def check_spec(spec: BoundSpec, point: OperatingPoint) -> None:
-    """Raise InputError for a spec the operating point cannot host (none so far: a hook for checks)."""
-    if not isinstance(spec, BoundSpec):
-        raise InputError(f"spec must be a BoundSpec, got {type(spec).__name__}")
-
-
 def _matrix(rows, n_rows: int, n_cols: int, ops):
     """A backend matrix from nested lists of scalars (floats or SX)."""
     if ops is NUMPY:
@@ -119,7 +112,6 @@ def port_system(spec: BoundSpec, theta, point: OperatingPoint, ops=NUMPY, balanc
     ``b`` is the capacitance (F) of the plant's capacitor: the admittance's b without a coil,
     0 with one. ``balance=False`` gives the unbalanced SI realisation.
     """
-    check_spec(spec, point)
     A_h, B_h, C_h, D_h, b_h = scaled_realisation(spec, theta)
     n = spec.n_states
     w0, Y0, kk = FREQUENCY_SCALE_RAD_S, admittance_scale(point), point.motor_constant
@@ -169,5 +161,5 @@ def closed_loop(spec: BoundSpec, theta, point: OperatingPoint, ops=NUMPY):
     return A, B, C
 
 
-__all__ = ["MIN_SERIES_INDUCTANCE_H", "PLANT_NETLIST", "admittance_scale", "branches_at", "check_spec",
+__all__ = ["MIN_SERIES_INDUCTANCE_H", "PLANT_NETLIST", "admittance_scale", "branches_at",
            "series_inductance_floor_H", "closed_loop", "plant_model", "port_system"]

@@ -42,7 +42,7 @@ import numpy as np
 
 from formulations.bound import form
 from formulations.bound.admittance import OptimalAdmittance, admittance
-from formulations.bound.loop import admittance_scale, check_spec, closed_loop
+from formulations.bound.loop import admittance_scale, closed_loop
 from formulations.bound.spec import BoundSpec
 from formulations.errors import InputError, NotStable
 from formulations.h2.lyapunov import RMS, rms_from_state_space
@@ -85,7 +85,8 @@ class BoundProblem:
     """
 
     def __init__(self, spec: BoundSpec, point: OperatingPoint):
-        check_spec(spec, point)
+        if not isinstance(spec, BoundSpec):
+            raise InputError(f"spec must be a BoundSpec, got {type(spec).__name__}")
         self.spec, self.point = spec, point
         self.names = form.parameter_names(spec)
         self.dim = len(self.names)
