@@ -19,9 +19,8 @@ Examples
 ('r1', 'l1', 'g1', 's', 'beta')
 """
 from formulations.bound.admittance import OptimalAdmittance
-from formulations.bound.loop import branches_at
 from formulations.bound.problem import THETA_BOUND, BoundProblem, bound_problem
-from formulations.bound.spec import BRANCHES, FREQUENCY_SCALE_RAD_S, BoundSpec
+from formulations.bound.spec import BRANCHES, FREQUENCY_SCALE_RAD_S, BoundSpec, branches
 
 __all__ = ["BRANCHES", "FREQUENCY_SCALE_RAD_S", "THETA_BOUND", "BoundProblem", "BoundSpec", "OptimalAdmittance",
-           "bound_problem", "branches_at"]
+           "bound_problem", "branches"]

@@ -54,7 +54,7 @@ from functools import lru_cache
 import numpy as np
 
 from formulations.bound.form import scaled_realisation
-from formulations.bound.spec import BRANCHES, FREQUENCY_SCALE_RAD_S, BoundSpec
+from formulations.bound.spec import FREQUENCY_SCALE_RAD_S, BoundSpec
 from formulations.model.circuit import NUMPY
 from formulations.model.netlist import Netlist
 from formulations.model.quartercar import QuarterCar
@@ -76,17 +76,6 @@ def admittance_scale(point: OperatingPoint) -> float:
 
 #: the improper branch behind a purely resistive coil: least series inductance of the network, H
 MIN_SERIES_INDUCTANCE_H = 1e-9
-
-
-def branches_at(degree: int, point: OperatingPoint) -> tuple[str, ...]:
-    """The branches a degree has: ``"proper"`` only at degree 0, both above.
-
-    Examples
-    --------
-    >>> branches_at(0, OperatingPoint.at()), branches_at(2, OperatingPoint.at(coil=(0.1, 0.0)))
-    (('proper',), ('proper', 'improper'))
-    """
-    return ("proper",) if degree == 0 else BRANCHES
 
 
 def series_inductance_floor_H(spec: BoundSpec, point: OperatingPoint) -> float:
@@ -161,5 +150,5 @@ def closed_loop(spec: BoundSpec, theta, point: OperatingPoint, ops=NUMPY):
     return A, B, C
 
 
-__all__ = ["MIN_SERIES_INDUCTANCE_H", "PLANT_NETLIST", "admittance_scale", "branches_at",
+__all__ = ["MIN_SERIES_INDUCTANCE_H", "PLANT_NETLIST", "admittance_scale",
            "series_inductance_floor_H", "closed_loop", "plant_model", "port_system"]

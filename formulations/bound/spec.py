@@ -69,4 +69,15 @@ class BoundSpec:
         return cls(int(d["degree"]), d.get("branch", "proper"), bool(d.get("active", False)))
 
 
-__all__ = ["BRANCHES", "FREQUENCY_SCALE_RAD_S", "BoundSpec"]
+def branches(degree: int) -> tuple[str, ...]:
+    """The branches of a degree: ``"proper"`` only at degree 0 (no pole at infinity without a degree), both above.
+
+    Examples
+    --------
+    >>> branches(0), branches(2)
+    (('proper',), ('proper', 'improper'))
+    """
+    return ("proper",) if degree == 0 else BRANCHES
+
+
+__all__ = ["BRANCHES", "FREQUENCY_SCALE_RAD_S", "BoundSpec", "branches"]

@@ -5,7 +5,6 @@ network's lacks (all computed from the two admittances' poles and zeros).
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass
 from pathlib import Path
 

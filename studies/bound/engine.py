@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from formulations.bound import BRANCHES, BoundSpec, bound_problem, branches_at
+from formulations.bound import BRANCHES, BoundSpec, bound_problem, branches
 from formulations.errors import InputError
 from formulations.operating_point import OperatingPoint
 from formulations.problems.retuned import best_damper
@@ -182,7 +182,7 @@ def run_bound(max_degree: int = DEFAULT_MAX_DEGREE, starts: int = DEFAULT_STARTS
     plan = _Plan(point, starts, seed, z0)
     chains = (False, True) if active else (False,)
     n_stages = max_degree + 1 + (1 if active else 0)
-    planned = sum(len(branches_at(n, point)) * (starts + 9) for n in range(max_degree + 1)) * len(chains)
+    planned = sum(len(branches(n)) * (starts + 9) for n in range(max_degree + 1)) * len(chains)
     bar = tqdm(total=planned, desc="bound", unit="start", disable=not progress, leave=False)
     runs: dict[tuple, list] = {}
     counts = {"solved": 0, "resumed": 0}
@@ -214,7 +214,7 @@ def run_bound(max_degree: int = DEFAULT_MAX_DEGREE, starts: int = DEFAULT_STARTS
         try:
             for stage in range(n_stages):
                 specs = [BoundSpec(n, b, a) for a in chains for n in ([stage] if not a else [stage - 1])
-                         if 0 <= n <= max_degree for b in branches_at(n, point)]
+                         if 0 <= n <= max_degree for b in branches(n)]
                 run_jobs(runner, [job(spec, label, x0) for spec in specs for label, x0 in plan.starts_of(spec)])
                 # each spec's best start polished at IPOPT's tight tolerance before it warm-starts the next degree
                 best = [(spec, plan.best.get((spec.active, spec.degree, spec.branch))) for spec in specs]

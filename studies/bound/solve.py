@@ -6,7 +6,6 @@ the starts of one spec then pay only their solves.
 from __future__ import annotations
 
 import math
-import time
 from collections import OrderedDict
 
 import numpy as np
