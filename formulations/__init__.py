@@ -38,6 +38,9 @@ from importlib import import_module
 #: than this whole module
 TYPE_CHECKING = False
 
+# The lazy loading below (_EXPORTS, __getattr__, __dir__) repeats studies/__init__.py on purpose: a
+# shared helper would have to live in formulations, the physics layer, and `import studies` would
+# then depend on a formulations module for a concern that is not physics.
 #: public name -> module that defines it (imported on first access, PEP 562)
 _EXPORTS = {
     # errors

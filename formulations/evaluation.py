@@ -54,7 +54,7 @@ def suspension(network: "str | Netlist | QuarterCar | None" = None) -> QuarterCa
     """
     if network is None or isinstance(network, QuarterCar):
         return network if network is not None else QuarterCar(None)
-    return QuarterCar(network if isinstance(network, Netlist) else resolve(network))
+    return QuarterCar(resolve(network))
 
 
 def evaluate_at(network: "str | Netlist | QuarterCar | None", values: dict,

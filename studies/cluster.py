@@ -29,6 +29,49 @@ def start_local_cluster():
                         dashboard_address=None, silence_logs=logging.ERROR)
 
 
+class SharedCluster:
+    """One scheduler for every section of a run: ``scheduler`` if one is given, else a local cluster
+    started when a section first asks for it (a fully resumed run starts none) and closed with this object.
+
+    Examples
+    --------
+    >>> with SharedCluster("sync") as shared:
+    ...     shared.address, shared.startup_s
+    ('sync', 0.0)
+    """
+
+    def __init__(self, scheduler: str | None = None):
+        self.scheduler = scheduler
+        self.startup_s = 0.0
+        self._cluster = None
+
+    @property
+    def address(self) -> str:
+        """The scheduler every section passes on (``"sync"``, ``"tcp://HOST:PORT"``)."""
+        if self.scheduler is not None:
+            return self.scheduler
+        if self._cluster is None:
+            t0 = time.perf_counter()
+            self._cluster = start_local_cluster()
+            self.startup_s = time.perf_counter() - t0
+        return self._cluster.scheduler_address
+
+    @property
+    def label(self) -> str:
+        return self.scheduler or f"one LocalCluster({LOCAL_WORKERS} workers) for the whole run"
+
+    def close(self, timeout_s: float | None = None):
+        if self._cluster is not None:
+            self._cluster.close(timeout=timeout_s) if timeout_s else self._cluster.close()
+        self._cluster = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        self.close(INTERRUPT_CLOSE_S if exc_type is not None else None)
+
+
 class TaskRunner:
     """Run batches of independent calls on ``scheduler``; the cluster starts at the first non-empty
     batch (a fully resumed run starts none) and closes with the runner.
@@ -99,4 +142,4 @@ class TaskRunner:
         self.close(INTERRUPT_CLOSE_S if exc_type is not None else None)
 
 
-__all__ = ["LOCAL_WORKERS", "TaskRunner", "start_local_cluster"]
+__all__ = ["LOCAL_WORKERS", "SharedCluster", "TaskRunner", "start_local_cluster"]

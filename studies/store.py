@@ -59,4 +59,17 @@ class RunStore(JsonlStore):
     kind = RunRecord
 
 
-__all__ = ["JsonlStore", "RunStore"]
+def copy_records(sources, target: JsonlStore, keep) -> int:
+    """Append to ``target`` the records of the checkpoint files ``sources`` that ``keep`` accepts and
+    ``target`` lacks, so that work another run finished is read instead of done again (each record
+    keeps what produced it). Missing files are skipped; returns how many records were copied."""
+    copied = 0
+    for path in sources:
+        if Path(path) == target.path or not Path(path).exists():
+            continue
+        for rec in type(target)(path).all():
+            copied += bool(keep(rec) and target.add(rec))
+    return copied
+
+
+__all__ = ["JsonlStore", "RunStore", "copy_records"]

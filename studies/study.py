@@ -4,13 +4,25 @@ Each section writes its numbers to ``OUT/checkpoints/<section>.json``; a rerun r
 them back instead of recomputing (when they were computed at the same operating point and
 budget), so an interrupted study resumes where it stopped. A section's result is always the
 JSON its checkpoint holds, so a fresh run and a resumed one render the same report.
+
+Budgets: every section has one :class:`~studies.budget.Budget` in :data:`BUDGETS` (its settings at
+``quick``, what ``make study`` runs, and at ``full``, ``hmdv study --full``); the section reads
+``Study.settings``, its checkpoint keeps the budget's record and the report prints it under the
+section's heading. A section that adds itself to :data:`SECTIONS` adds its budget here too.
+Sections reuse what earlier ones computed (``Study.results``): Table 2 the bench's runs, the bound
+the atlas, the motor study the atlas's, the bound's and Table 2's results at its ideal motor.
+
+Dask: one cluster serves every section of a run (``Study.scheduler``, :class:`~studies.cluster.SharedCluster`),
+started when the first section needs it. Each checkpoint records the section's wall time and its CPU
+seconds here and in the local workers (:func:`studies.cpu.cpu_seconds`), which the machine's load
+does not inflate.
 """
 from __future__ import annotations
 
 import json
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from tqdm import tqdm
@@ -28,32 +40,93 @@ from . import bench
 from . import table2 as t2
 from .atlas import run_atlas
 from .bound import run_bound
+from .budget import Budget
+from .cluster import SharedCluster
+from .cpu import cpu_seconds
 from .motor import run_motor
+from .motor.reuse import study_reuse
 from .options import dumps, jsonable
-from .pareto import all_fronts
+from .pareto import all_fronts, run_fronts
 from .report import render
 from .store import RunStore
 
-#: the two budgets: bench seeds, front points and the atlas (largest number of reactive elements, starts)
+#: bench seeds per solver and network (the bench section reads it; its budget record says it)
 BENCH_SEEDS = {"quick": 1, "full": 3}
-PARETO_POINTS = {"quick": 12, "full": 30}
-ATLAS = {"quick": {"max_reactive": 3, "starts": 16}, "full": {"max_reactive": 4, "starts": 16}}
-#: the bound: largest degree, random starts per degree and branch, speeds (None: the study's own)
-BOUND = {"quick": {"max_degree": 3, "starts": 8, "speeds": None},
-         "full": {"max_degree": 6, "starts": 16, "speeds": (10.0, 20.0, 30.0)}}
 #: the element boxes the atlas is run in: the paper's, and a wide one to tell its artefacts apart
 ATLAS_BOXES = ("paper", "wide")
 
 
+def _analyses_text(b: dict) -> str:
+    sw, td, sm = b["speed_sweep"], b["time_domain"], b["sensitivity_maps"]
+    return (f"speed sweep at {', '.join(f'{v:g}' for v in sw['speeds'])} m/s with {sw['n_starts']} starts, "
+            f"{b['frequency_responses']['n_freq']} frequencies, {sm['n']}x{sm['n']} sensitivity maps "
+            f"({sm['n_r']} R values), {td['duration_s']:g} s simulations at dt = {td['dt_s']:g} s")
+
+
+def _pareto_text(b: dict) -> str:
+    nets = b["networks"]
+    return (f"{b['points']}-point fronts of {', '.join(nets) if len(nets) < 9 else 'all nine networks'} and Z0, "
+            f"{b['n_starts']} protecting start{'s' if b['n_starts'] != 1 else ''} per point, "
+            f"{b['anchor_starts']} per anchor")
+
+
+def _motor_text(b: dict) -> str:
+    pts = "the 3-point grid (k_t k_e 0.98 ideal, 1000 ideal, 1000 with 1 ohm and 10 mH)" if b["grid"] == "study" \
+        else ("the 13-point grid" if b["grid"] == "full" else "the 5-point grid")
+    boxes = " and ".join(b["boxes"])
+    return (f"{pts}; the K<=3 atlas in the {boxes} box{'es' if len(b['boxes']) > 1 else ''} with {b['starts']} "
+            f"Sobol starts per network; the degree-3 bound with {b['bound_starts']} starts; the ideal 0.98 row from the "
+            "atlas, bound and Table 2 sections")
+
+
+#: every section's budget (:mod:`studies.budget`); a section not listed gets ``Budget()`` (the same in both)
+BUDGETS = {
+    "bench": Budget({"seeds": BENCH_SEEDS["quick"]}, {"seeds": BENCH_SEEDS["full"]},
+                    lambda b: f"{b['seeds']} seed{'s' if b['seeds'] > 1 else ''} per solver and network",
+                    alone="hmdv bench"),
+    "table2": Budget({"bench_seeds": BENCH_SEEDS["quick"]}, {"bench_seeds": BENCH_SEEDS["full"]},
+                     lambda b: f"the best of the bench section's runs ({b['bench_seeds']} seed"
+                               f"{'s' if b['bench_seeds'] > 1 else ''} per solver) per network"),
+    "pareto": Budget({"points": 8, "n_starts": 1, "anchor_starts": 4, "networks": ["Z1", "Z2", "Z7"]},
+                     {"points": 30, "n_starts": 2, "anchor_starts": 8, "networks": list(PRESETS)},
+                     _pareto_text, alone="hmdv pareto --all --points 30"),
+    "analyses": Budget(an.BUDGETS["quick"], an.BUDGETS["full"], _analyses_text),
+    "atlas": Budget({"max_reactive": 3, "starts": 2}, {"max_reactive": 4, "starts": 16},
+                    lambda b: f"every network of one resistor and at most {b['max_reactive']} reactive elements in the "
+                              f"paper's and the wide box, {b['starts']} Sobol starts per network besides the corners",
+                    alone="hmdv atlas --max-reactive 4 [--box wide]"),
+    "bound": Budget({"max_degree": 3, "starts": 8, "speeds": None},
+                    {"max_degree": 6, "starts": 16, "speeds": [10.0, 20.0, 30.0]},
+                    lambda b: f"degrees 0..{b['max_degree']}, {b['starts']} random starts per degree and branch, "
+                              + (f"at {', '.join(f'{v:g}' for v in b['speeds'])} m/s" if b["speeds"]
+                                 else "at the study's speed"),
+                    alone="hmdv bound --max-degree 6 --speed 10,20,30"),
+    "motor": Budget({"grid": "study", "starts": 2, "boxes": ["paper"], "bound_starts": 8},
+                    {"grid": "full", "starts": 16, "boxes": ["paper", "wide"], "bound_starts": 16},
+                    _motor_text, alone="hmdv motor"),
+}
+
+
 @dataclass(frozen=True)
 class Study:
-    """What every section sees: the output folder, the budget, the operating point and earlier results."""
+    """What every section sees: the output folder, the budget, the operating point and earlier results.
+
+    ``settings`` are the section's own (:data:`BUDGETS`); ``scheduler`` is where its Dask tasks go
+    (the run's shared cluster, or ``"sync"``).
+    """
 
     out: Path
     budget: str                 # "quick" or "full"
     point: OperatingPoint
     progress: bool
     results: dict
+    settings: dict = field(default_factory=dict)
+    cluster: SharedCluster = field(default_factory=lambda: SharedCluster("sync"))
+
+    @property
+    def scheduler(self) -> str:
+        """The shared cluster's address (starting it if this is the first section that asks)."""
+        return self.cluster.address
 
 
 def section_calibration(s: Study) -> dict:
@@ -115,11 +188,14 @@ def section_passivity_paper(s: Study) -> dict:
 
 
 def section_pareto(s: Study) -> dict:
-    return all_fronts(s.out / "pareto", points=PARETO_POINTS[s.budget], point=s.point, progress=s.progress)
+    b = s.settings
+    fronts = run_fronts(b["networks"], b["points"], s.point, b["n_starts"], progress=s.progress,
+                        scheduler=s.scheduler, anchor_starts=b["anchor_starts"])
+    return all_fronts(s.out / "pareto", points=b["points"], networks=b["networks"], run=fronts)
 
 
 def section_analyses(s: Study) -> dict:
-    budget = an.BUDGETS[s.budget]
+    budget = s.settings
     point, progress = s.point, s.progress
     rows = s.results["table2"]["rows"]
     # infeasible networks keep their least-violating design so that Figs. 7-8 can still show them
@@ -145,10 +221,12 @@ def section_analyses(s: Study) -> dict:
             **budget["sensitivity_maps"])),
         ("time_domain", lambda: an.time_domain(
             optimised=designs, out_dir=d / "time_domain", point=point, progress=progress, **budget["time_domain"])),
-        ("motor_constant_study", lambda: an.motor_constant_study(
-            out_dir=d / "motor_constant", point=point, progress=progress, **budget["motor_constant_study"])),
     )
-    out = {name: _relative(json.loads(dumps(fn())), s.out) for name, fn in parts}
+    out = {}
+    for name, fn in parts:
+        t0, c0 = time.perf_counter(), cpu_seconds()
+        out[name] = {**_relative(json.loads(dumps(fn())), s.out), "wall_s": time.perf_counter() - t0,
+                     "cpu_s": cpu_seconds() - c0}
     shown_infeasible = sorted(set(designs) - set(feasible))
     if shown_infeasible:
         note = (f"{', '.join(shown_infeasible)} have no feasible design (see Table 2); they are shown at their "
@@ -162,28 +240,33 @@ def section_atlas(s: Study) -> dict:
     out = {}
     for box in ATLAS_BOXES:
         d = s.out / ("atlas" if box == "paper" else f"atlas_{box}")
-        result = run_atlas(point=s.point.replace(box=box), out_dir=d, progress=s.progress, **ATLAS[s.budget])
+        result = run_atlas(point=s.point.replace(box=box), out_dir=d, progress=s.progress, scheduler=s.scheduler,
+                           **s.settings)
         out[box] = {**jsonable(result), "files": {"png": str(d / "atlas.png"), "md": str(d / "atlas.md")}}
     return _relative(out, s.out)
 
 
 def section_bound(s: Study) -> dict:
-    cfg = BOUND[s.budget]
+    cfg = s.settings
     atlas = [a for a in (s.results.get("atlas") or {}).values() if isinstance(a, dict) and "networks" in a]
     runs = []
     for v in cfg["speeds"] or (s.point.speed_m_s,):
         d = s.out / "bound" / f"{v:g}ms"
         r = run_bound(max_degree=cfg["max_degree"], starts=cfg["starts"], point=s.point.replace(speed_m_s=v),
-                      out_dir=d, progress=s.progress, atlas=atlas)
+                      out_dir=d, progress=s.progress, atlas=atlas, scheduler=s.scheduler)
         runs.append({**jsonable(r), "files": {"png": [str(d / "bound.png"), str(d / "bound_response.png")],
                                               "md": str(d / "bound.md")}})
     return _relative({"runs": runs}, s.out)
 
 
 def section_motor(s: Study) -> dict:
-    """The motor study (:mod:`studies.motor`): the quick budget runs its small grid with few starts."""
-    d = s.out / "motor"
-    return _relative(run_motor(quick=s.budget == "quick", point=s.point, out_dir=d, progress=s.progress), s.out)
+    """The motor study (:mod:`studies.motor`) on the budget's grid; at the grid point that is the study's own
+    operating point it reads the atlas, bound and Table 2 sections' results instead of solving again."""
+    b, d = s.settings, s.out / "motor"
+    known, sources = study_reuse(s.results, s.out, s.point)
+    return _relative(run_motor(grid_name=b["grid"], starts=b["starts"], boxes=tuple(b["boxes"]),
+                               bound_starts=b["bound_starts"], point=s.point, scheduler=s.scheduler, out_dir=d,
+                               progress=s.progress, known=known, reuse=sources), s.out)
 
 
 #: the sections in the order they run and the report follows
@@ -203,32 +286,40 @@ SECTION_NAMES = tuple(name for name, _ in SECTIONS)
 
 
 def run_study(out_dir="results", full: bool = False, point: OperatingPoint | None = None, progress: bool = True,
-              fresh: bool = False) -> Path:
+              fresh: bool = False, scheduler: str | None = None) -> Path:
     """Run (or resume) every section and write the report; returns the report path.
 
-    ``full`` selects the full budget (more bench seeds, finer fronts and grids); ``point`` is the
-    operating point of every section (default :meth:`OperatingPoint.at`).
+    ``full`` selects the full budget (:data:`BUDGETS`); ``point`` is the operating point of every
+    section (default :meth:`OperatingPoint.at`); ``scheduler`` the Dask cluster of every section
+    (``None``: one local cluster for the run, started when a section first needs it).
     """
     point = OperatingPoint.at() if point is None else point
     budget = "full" if full else "quick"
     out = Path(out_dir)
     (out / "checkpoints").mkdir(parents=True, exist_ok=True)
     results: dict = {}
-    stamp = {"budget": budget, "operating_point": point.to_dict()}
     bar = tqdm(SECTIONS, desc="study", unit="section", disable=not progress)
-    for name, section in bar:
-        bar.set_postfix_str(name)
-        path = out / "checkpoints" / f"{name}.json"
-        if path.exists() and not fresh:
-            saved = json.loads(path.read_text())
-            if saved.get("study") == stamp:
-                results[name] = saved
-                continue
-        t0 = time.perf_counter()
-        payload = section(Study(out, budget, point, progress, results))
-        # the checkpoint's JSON is the result: the report never sees objects a resumed run would not
-        results[name] = json.loads(dumps({**jsonable(payload), "wall_s": time.perf_counter() - t0, "study": stamp}))
-        path.write_text(json.dumps(results[name], indent=2))
+    with SharedCluster(scheduler) as cluster:
+        for name, section in bar:
+            bar.set_postfix_str(name)
+            plan = BUDGETS.get(name, Budget())
+            # the stamp as JSON reads it back (tuples become lists), so that a resumed run recognises it
+            stamp = json.loads(dumps({"budget": budget, "settings": plan.settings(budget),
+                                      "operating_point": point.to_dict()}))
+            path = out / "checkpoints" / f"{name}.json"
+            if path.exists() and not fresh:
+                saved = json.loads(path.read_text())
+                if saved.get("study") == stamp:
+                    results[name] = saved
+                    continue
+            t0, c0, started = time.perf_counter(), cpu_seconds(), cluster.startup_s
+            payload = section(Study(out, budget, point, progress, results, plan.settings(budget), cluster))
+            timing = {"wall_s": time.perf_counter() - t0, "cpu_s": cpu_seconds() - c0,
+                      "shared_cluster_startup_s": cluster.startup_s - started}
+            # the checkpoint's JSON is the result: the report never sees objects a resumed run would not
+            results[name] = json.loads(dumps({**jsonable(payload), **timing, "budget": plan.record(budget),
+                                              "study": stamp}))
+            path.write_text(json.dumps(results[name], indent=2))
     report = out / "report.md"
     report.write_text(render(results, full))
     return report

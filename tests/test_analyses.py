@@ -248,25 +248,3 @@ def test_speed_sweep_follows_the_operating_point(tmp_path):
     assert rows[("Z0*", "fixed")]["tuned_at_m_s"] == 25.0 and "tuned_at_m_s" not in z0
     assert out["provenance"]["reference_speed_m_s"] == 25.0
     assert out["provenance"]["operating_point"] == point.to_dict()
-
-
-# --------------------------------------------------------------------- motor constant sweep
-def test_crossing_interpolates_and_brackets():
-    ks = [1.0, 10.0, 100.0]
-    assert an.crossing(ks, [1.0, 0.96, 0.90], 0.95)["motor_constant"] == pytest.approx(10 ** (1 + 1 / 6))
-    c = an.crossing(ks, [None, None, 0.9], 0.95)
-    assert c["bracket"] == [10.0, 100.0] and not c["interpolated"]
-    assert an.crossing(ks, [1.0, 0.99, 0.97], 0.95) == "not reached"
-
-
-def test_motor_constant_study_small(tmp_path, z0_star):
-    out = an.motor_constant_study(("Z7",), [Vehicle().motor_constant, 50.0], tmp_path, solver=_cheap_solver,
-                                  progress=False)
-    _jsonable(out)
-    assert out["z0_star"]["J"] == pytest.approx(z0_star.J)
-    pts = out["networks"]["Z7"]["points"]
-    assert len(pts) == 2 and pts[0]["feasible"]
-    # a larger motor constant only widens what the network can realise here
-    assert pts[1]["J"] <= pts[0]["J"] + 1e-6
-    assert set(out["networks"]["Z7"]["beats_z0_star_by"]) == {"5%", "10%"}
-    assert Path(out["files"]["png"]).exists()

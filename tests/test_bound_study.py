@@ -3,7 +3,6 @@ passive optimum positive real, resume recomputes nothing, the atlas comparison a
 structure against hand-derived values, the report's numbers are the result's. Small runs, in-process
 (``scheduler="sync"``); the Dask path is in test_bound_cli.py."""
 
-import functools
 
 import pytest
 
@@ -160,9 +159,8 @@ def test_the_study_section_runs_the_bound_against_the_atlas_section(tmp_path, mo
     from studies import study
     from studies.report import render
 
-    monkeypatch.setitem(study.BOUND, "quick", {"max_degree": 1, "starts": 1, "speeds": None})
-    monkeypatch.setattr(study, "run_bound", functools.partial(run_bound, scheduler="sync"))  # no Dask here
-    s = study.Study(tmp_path, "quick", POINT, False, {"atlas": {"wide": fake_atlas()}})
+    settings = {"max_degree": 1, "starts": 1, "speeds": None}
+    s = study.Study(tmp_path, "quick", POINT, False, {"atlas": {"wide": fake_atlas()}}, settings)  # no Dask: "sync"
     section = study.section_bound(s)
     (run,) = section["runs"]
     assert run["files"]["md"] == "bound/20ms/bound.md" and (tmp_path / run["files"]["md"]).exists()

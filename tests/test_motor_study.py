@@ -64,9 +64,9 @@ def test_row_round_trip():
 def test_an_interrupted_study_resumes_per_grid_point(tmp_path, monkeypatch):
     calls = []
     points = (GridPoint(1.0), GridPoint(1.0, 1.0))
-    monkeypatch.setattr(run, "grid", lambda quick: points)
+    monkeypatch.setattr(run, "grid", lambda name: points)
 
-    def fake(g, base, settings, scheduler, out, progress):
+    def fake(g, base, settings, scheduler, out, progress, known=None, reuse=None):
         calls.append(g.slug)
         if len(calls) == 2 and g.slug == points[1].slug and not getattr(fake, "done", False):
             fake.done = True

@@ -183,8 +183,7 @@ def derived_coefficients(name_or_netlist) -> dict[str, sp.Expr]:
     if isinstance(name_or_netlist, str) and name_or_netlist in PRESETS:
         raw = _raw_coefficients(PRESETS[name_or_netlist])
         return _divide(raw, printed_scale(raw, printed(name_or_netlist)))
-    net = name_or_netlist if isinstance(name_or_netlist, Netlist) else resolve(name_or_netlist)
-    raw = _raw_coefficients(net.text())
+    raw = _raw_coefficients(resolve(name_or_netlist).text())
     return _divide(raw, canonical_scale(raw))
 
 
@@ -296,15 +295,28 @@ def identify() -> dict[str, Match]:
     return result
 
 
-def resolve(name_or_netlist_text: str) -> Netlist:
-    """Parse a preset name ``Z1``..``Z9`` or netlist text into a :class:`Netlist`.
+def resolve(network: "str | Netlist") -> Netlist:
+    """The netlist of a preset name ``Z1``..``Z9``, a netlist text, or a :class:`Netlist` (returned as it is).
+
+    The one place where "a preset name, a netlist or a text" becomes a netlist: :func:`formulations.suspension`,
+    :func:`formulations.table2_problem` and :func:`formulations.check_netlist` all take what it takes.
 
     Raises
     ------
     NetlistError
         One line naming the valid presets, for text that is neither.
+
+    Examples
+    --------
+    >>> resolve("Z1").text() == resolve(PRESETS["Z1"]).text()
+    True
+    >>> net = Netlist.parse("a-b:R")
+    >>> resolve(net) is net
+    True
     """
-    text = str(name_or_netlist_text).strip()
+    if isinstance(network, Netlist):
+        return network
+    text = str(network).strip()
     if ":" in text:
         return Netlist.parse(text)
     _check_preset(text)

@@ -236,7 +236,7 @@ def check_netlist(netlist: Netlist | str, values: dict) -> Verdict:
     >>> check_netlist("a-b:R a-b:C1", {"R": 2.0, "C1": 0.1}).positive_real
     True
     """
-    netlist = resolve(netlist) if isinstance(netlist, str) else netlist
+    netlist = resolve(netlist)
     values = netlist.check_values(values)
     part = _connected_part(netlist)
     values_part = {k: values[k] for k in part.names}

@@ -148,9 +148,7 @@ def table2_problem(network: "str | Netlist | None", point: OperatingPoint | None
     >>> table2_problem(None).upper_log10.tolist()
     [5.0]
     """
-    if network is not None and not isinstance(network, Netlist):
-        network = resolve(network)
-    return Table2(QuarterCar(network), point if point is not None else OperatingPoint())
+    return Table2(QuarterCar(None if network is None else resolve(network)), point if point is not None else OperatingPoint())
 
 
 _BASELINE_CACHE: dict = {}

@@ -5,7 +5,7 @@ Every function takes its inputs, an :class:`~formulations.operating_point.Operat
 there and returns ``{..numbers.., "files": {...paths...}, "provenance": {...}}``, the
 provenance holding the flat fields of the point and the whole ``operating_point``;
 non-finite numbers become None (strict JSON). Inside, rows are typed (:class:`SweepRow`,
-:class:`SimulationCheck`, :class:`MotorPoint`, :class:`Optimum`) and become dicts only there.
+:class:`SimulationCheck`, :class:`Optimum`) and become dicts only there.
 Physics lives in :mod:`formulations` (``retuned`` for Z0*, ``responses`` for frequency
 responses, equivalent damping ratio and batched RMS, ``simulate`` for common-road
 simulation); this package only composes and plots (matplotlib's
@@ -19,7 +19,6 @@ function                   paper counterpart
 :func:`equivalent_damping_ratio`  Eq. (18)-(23), Fig. 8
 :func:`sensitivity_maps`   Table 6, Figs. 9-12
 :func:`time_domain`        Figs. 5-6, Tables 4-5 (simulated RMS beside the H2 RMS)
-:func:`motor_constant_study`  (not in the paper) how far k_t k_e limits the networks
 =========================  ==============================================================
 
 Budgets
@@ -33,7 +32,8 @@ in-process ``scheduler="sync"``, the warm start as the first start).
 Modules
 -------
 :mod:`.common` (budgets, shared constants, helpers), :mod:`.speed`, :mod:`.frequency`,
-:mod:`.damping`, :mod:`.sensitivity`, :mod:`.timedomain` and :mod:`.motor`, one analysis each;
+:mod:`.damping`, :mod:`.sensitivity` and :mod:`.timedomain`, one analysis each (the motor
+constant and the coil are :mod:`studies.motor`'s);
 their public names are re-exported here.
 """
 from __future__ import annotations
@@ -42,13 +42,11 @@ from .common import (BUDGETS, PAPER_BY_SPEED, PAPER_SPEEDS_M_S, UNITS, Optimum, 
                      default_solver, optimise)
 from .damping import FIG8_CLAIMS, equivalent_damping_ratio
 from .frequency import frequency_responses
-from .motor import MotorCurve, MotorPoint, crossing, default_constants, motor_constant_study
 from .sensitivity import DEFAULT_PAIRS, PAIR_FIGURE, sensitivity_maps
 from .speed import SweepRow, speed_sweep
 from .timedomain import AGREEMENT_SE, SimulationCheck, time_domain
 
 __all__ = ["BUDGETS", "PAPER_BY_SPEED", "PAPER_SPEEDS_M_S", "UNITS", "FIG8_CLAIMS", "DEFAULT_PAIRS", "PAIR_FIGURE",
            "AGREEMENT_SE", "speed_sweep", "frequency_responses", "equivalent_damping_ratio", "sensitivity_maps",
-           "time_domain", "motor_constant_study", "build_models", "default_solver", "optimise",
-           "default_constants", "crossing", "Optimum", "Start", "SweepRow", "SimulationCheck", "MotorPoint",
-           "MotorCurve"]
+           "time_domain", "build_models", "default_solver", "optimise", "Optimum", "Start", "SweepRow",
+           "SimulationCheck"]

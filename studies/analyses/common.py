@@ -39,7 +39,6 @@ BUDGETS = {
         "equivalent_damping_ratio": dict(n_freq=200),
         "sensitivity_maps": dict(n=21, n_r=41),
         "time_domain": dict(speeds=PAPER_SPEEDS_M_S, duration_s=120.0, dt_s=2e-3),
-        "motor_constant_study": dict(networks=("Z1", "Z3", "Z7"), n_constants=8, n_starts=3),
     },
     "full": {
         "speed_sweep": dict(speeds=(10.0, 15.0, 20.0, 25.0, 30.0), n_starts=16),
@@ -47,7 +46,6 @@ BUDGETS = {
         "equivalent_damping_ratio": dict(n_freq=800),
         "sensitivity_maps": dict(n=41, n_r=101),
         "time_domain": dict(speeds=PAPER_SPEEDS_M_S, duration_s=600.0, dt_s=1e-3),
-        "motor_constant_study": dict(networks=tuple(f"Z{i}" for i in range(1, 10)), n_constants=15, n_starts=8),
     },
 }
 

@@ -160,9 +160,11 @@ def markdown(result: dict) -> str:
         "",
         "J = DTL / DTL_pas (lower is better) subject to BA, SWS and DTL no worse than the baseline Z0, "
         "at each motor k_t k_e (N/A * V s/m) and coil R_m (ohm), L_m (H) in series with the network. "
-        f"Atlas: every network of one resistor and at most {s['max_reactive']} reactive elements; the paper's "
-        f"nine on the paper's box. Multi-start IPOPT, {s['starts']} Sobol starts per network plus the box "
-        f"corners, seed {s['seed']}" + (" (--quick: small grid, few starts)" if s["quick"] else "") + ".",
+        f"Atlas: every network of one resistor and at most {s['max_reactive']} reactive elements, solved in the "
+        f"{' and the '.join(_boxes(s))} box" + ("es" if len(_boxes(s)) > 1 else "") +
+        ("" if "wide" in _boxes(s) else " (the wide box only where an earlier run's checkpoint held every network)") +
+        f"; the paper's nine on the paper's box. Multi-start IPOPT, {s['starts']} Sobol starts per network plus "
+        f"the box corners, seed {s['seed']}" + (" (a small grid and few starts)" if s["quick"] else "") + ".",
         "A design is **buildable** when it is feasible and no element ends on the box "
         "(ElementBox.at_bounds: within 1e-3 decades of a bound). Element values: electrical = mechanical "
         "through the motor (L -> spring k/L, C -> inerter k C, R -> damper k/R). The coil is in series: the "
@@ -179,7 +181,7 @@ def markdown(result: dict) -> str:
         for k in CANDIDATES:
             x = c.get(k)
             if x is None:
-                cells.append("not computed" if k == "bound" else "n/a")
+                cells.append("not computed")
                 continue
             tag = "" if x["kind"] in ("Z0*", "bound") else (" buildable" if x["buildable"] else
                                                             (" on box" if x["feasible"] else ""))
@@ -193,7 +195,8 @@ def markdown(result: dict) -> str:
         for k in CANDIDATES:
             x = r["candidates"].get(k)
             if x is not None:
-                lines.append(f"- {LABELS[k]}: {x['network']} `{x['netlist'] or ''}` J {_fmt_J(x)}: {_values(x)}")
+                note = f" ({x['note']})" if x.get("note") and x["values"] else ""
+                lines.append(f"- {LABELS[k]}: {x['network']} `{x['netlist'] or ''}` J {_fmt_J(x)}: {_values(x)}{note}")
         lines.append("")
     v = result["verdicts"]
     lines += ["## Reading", ""]
@@ -228,6 +231,10 @@ def markdown(result: dict) -> str:
               f"rest resumed; scheduler {result['scheduler']}); the grid points' own solve times add up to "
               f"{result['solve_s_total']:.0f} s (the bound column not included)."]
     return "\n".join(lines) + "\n"
+
+
+def _boxes(settings: dict) -> list[str]:
+    return list(settings.get("boxes") or ("paper", "wide"))
 
 
 def write_csv(path, result: dict) -> Path:

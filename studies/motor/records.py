@@ -23,6 +23,9 @@ INDUCTANCE_CASE = (1000.0, 1.0, 0.01)
 #: --quick: a smaller grid (the ends of the constants, the ideal and the 1-ohm coil, the L_m case)
 QUICK_CONSTANTS = (0.9801, 1000.0)
 QUICK_RESISTANCES_OHM = (0.0, 1.0)
+#: the study report's quick grid: the paper's motor (its row comes from the study's atlas, bound and
+#: Table 2 sections), a motor a thousand times stronger, and that motor with its real coil
+STUDY_POINTS = ((0.9801, 0.0, 0.0), (1000.0, 0.0, 0.0), INDUCTANCE_CASE)
 #: the four candidates of every grid point, in the table's order (``bound`` is optional)
 CANDIDATES = ("Z0*", "nine", "atlas-paper", "atlas-wide", "bound")
 LABELS = {"Z0*": "Z0* (retuned damper)", "nine": "best of the paper's nine",
@@ -61,13 +64,19 @@ class GridPoint:
                 "coil_inductance_H": self.coil_inductance_H, "max_damping_Ns_per_m": self.max_damping_Ns_per_m}
 
 
-def grid(quick: bool = False) -> tuple[GridPoint, ...]:
-    """The grid points: every (constant, R_m) with L_m = 0, then :data:`INDUCTANCE_CASE`.
+def grid(name: str = "full") -> tuple[GridPoint, ...]:
+    """The grid points: ``"full"`` every (constant, R_m) with L_m = 0, then :data:`INDUCTANCE_CASE`;
+    ``"quick"`` the same over :data:`QUICK_CONSTANTS` and :data:`QUICK_RESISTANCES_OHM`; ``"study"``
+    :data:`STUDY_POINTS`.
 
-    >>> len(grid()), len(grid(quick=True))
-    (13, 5)
+    >>> len(grid()), len(grid("quick")), len(grid("study"))
+    (13, 5, 3)
     """
-    ks, rs = (QUICK_CONSTANTS, QUICK_RESISTANCES_OHM) if quick else (MOTOR_CONSTANTS, COIL_RESISTANCES_OHM)
+    if name == "study":
+        return tuple(GridPoint(*p) for p in STUDY_POINTS)
+    if name not in ("full", "quick"):
+        raise ValueError(f"unknown motor grid {name!r}; known: full, quick, study")
+    ks, rs = (QUICK_CONSTANTS, QUICK_RESISTANCES_OHM) if name == "quick" else (MOTOR_CONSTANTS, COIL_RESISTANCES_OHM)
     return tuple(GridPoint(k, r, 0.0) for r in rs for k in ks) + (GridPoint(*INDUCTANCE_CASE),)
 
 
@@ -165,4 +174,4 @@ def json_key(d: dict) -> str:
 
 
 __all__ = ["CANDIDATES", "COIL_RESISTANCES_OHM", "Candidate", "GridPoint", "INDUCTANCE_CASE", "LABELS",
-           "MOTOR_CONSTANTS", "MotorRow", "grid", "practical"]
+           "MOTOR_CONSTANTS", "MotorRow", "STUDY_POINTS", "grid", "practical"]

@@ -10,6 +10,7 @@ from __future__ import annotations
 from .analyses import analyses_section
 from .atlas import atlas_section
 from .bound import bound_section
+from .common import with_budget
 from .conclusions import conclusions
 from .motor import motor_section
 from .sections import bench_section, calibration, generic, misprints, passivity, table2_section
@@ -28,15 +29,22 @@ Budget: {budget}. Regenerate with `make study` (or `hmdv study --out results{fla
 
 
 def render(results: dict, full: bool) -> str:
-    """The whole report: every section present in ``results``, then the conclusions and timings."""
-    parts = [_intro(results, full), calibration(results.get("calibration")),
-             misprints(results.get("networks")), table2_section(results.get("table2")), bench_section(results.get("bench")),
-             passivity(results.get("passivity_paper")),
-             generic("Pareto fronts of comfort against tyre load", results.get("pareto")),
-             analyses_section(results.get("analyses")), atlas_section(results.get("atlas")),
-             bound_section(results.get("bound")),
-             motor_section(results.get("motor")), conclusions(results),
-             _timings(results)]
+    """The whole report: every section present in ``results``, each with the budget that produced it
+    under its heading, then the conclusions and timings."""
+    sections = (
+        ("calibration", calibration(results.get("calibration"))),
+        ("networks", misprints(results.get("networks"))),
+        ("table2", table2_section(results.get("table2"))),
+        ("bench", bench_section(results.get("bench"))),
+        ("passivity_paper", passivity(results.get("passivity_paper"))),
+        ("pareto", generic("Pareto fronts of comfort against tyre load", results.get("pareto"))),
+        ("analyses", analyses_section(results.get("analyses"))),
+        ("atlas", atlas_section(results.get("atlas"))),
+        ("bound", bound_section(results.get("bound"))),
+        ("motor", motor_section(results.get("motor"))),
+    )
+    parts = [_intro(results, full)] + [with_budget(text, results.get(name)) for name, text in sections] + [
+        conclusions(results), _timings(results)]
     return "\n\n".join(p for p in parts if p) + "\n"
 
 
@@ -48,8 +56,22 @@ def _intro(results, full: bool) -> str:
 
 
 def _timings(results) -> str:
-    rows = [f"| {k} | {v.get('wall_s', 0):.1f} |" for k, v in results.items() if isinstance(v, dict)]
-    return "## Section timings of this run (s)\n\n| section | wall s |\n|---|---|\n" + "\n".join(rows)
+    rows, wall, cpu = [], 0.0, 0.0
+    for name, v in results.items():
+        if not isinstance(v, dict):
+            continue
+        w, c = v.get("wall_s", 0.0), v.get("cpu_s")
+        wall, cpu = wall + w, cpu + (c or 0.0)
+        rows.append(f"| {name} | {(v.get('budget') or {}).get('name', '-')} | {w:.1f} | "
+                    f"{'-' if c is None else f'{c:.1f}'} |")
+    startup = sum(v.get("shared_cluster_startup_s", 0.0) for v in results.values() if isinstance(v, dict))
+    return ("## Section timings of this run\n\n"
+            "Wall seconds grow with whatever else the machine runs; CPU seconds (this process and its "
+            "local Dask workers) do not, and on 2 idle cores a section's wall time is about its CPU seconds "
+            "over 2 where its work runs on the cluster.\n\n"
+            "| section | budget | wall s | CPU s |\n|---|---|---|---|\n" + "\n".join(rows) +
+            f"\n| all | | {wall:.1f} | {cpu:.1f} |\n\n"
+            f"One Dask cluster served every section; its start-up took {startup:.1f} s.")
 
 
 __all__ = ["render"]

@@ -62,24 +62,6 @@ def _fmt_time_domain(a) -> list[str]:
     return lines
 
 
-def _fmt_motor_constant_study(a) -> list[str]:
-    z = a.get("z0_star", {})
-    lines = [f"Z0* (independent of k_t k_e): J = {z.get('J', float('nan')):.4f}.", "",
-             "| network | best J over the sweep | beats Z0* by 5% at k_t k_e | by 10% at |", "|---|---|---|---|"]
-    for n, v in a.get("networks", {}).items():
-        cells = []
-        for m in ("5%", "10%"):
-            c = v.get("beats_z0_star_by", {}).get(m)
-            if isinstance(c, dict):
-                br = c.get("bracket")
-                cells.append(f"{c['motor_constant']:.3g}" + (f" (in {br[0]:.3g}-{br[1]:.3g})" if br and not c.get("interpolated") else ""))
-            else:
-                cells.append(str(c))
-        best = v.get("best_J")
-        lines.append(f"| {n} | {'-' if best is None else format(best, '.4f')} | {cells[0]} | {cells[1]} |")
-    return lines
-
-
 ANALYSES = (
     ("speed_sweep", "Speed sweep (Tables 4 and 5)", _fmt_speed_sweep),
     ("frequency_responses", "Frequency responses (Fig. 7)", _fmt_frequency_responses),
@@ -87,7 +69,6 @@ ANALYSES = (
     ("sensitivity_maps", "Sensitivity maps around our Z7 optimum (Figs. 9-12)", _fmt_sensitivity_maps),
     ("sensitivity_maps_paper_box", "Sensitivity maps over the paper's Table 6 box", _fmt_sensitivity_maps),
     ("time_domain", "Time-domain responses (Figs. 5 and 6)", _fmt_time_domain),
-    ("motor_constant_study", "Motor-constant study", _fmt_motor_constant_study),
 )
 
 
