@@ -71,12 +71,13 @@ def _pareto_text(b: dict) -> str:
 
 
 def _motor_text(b: dict) -> str:
-    pts = "the 3-point grid (k_t k_e 0.98 ideal, 1000 ideal, 1000 with 1 ohm and 10 mH)" if b["grid"] == "study" \
-        else ("the 13-point grid" if b["grid"] == "full" else "the 5-point grid")
+    pts = {"study": "3 motors (k_t k_e 0.98 and 1000 ideal, 1000 with 1 ohm and 10 mH)",
+           "quick": "the 5-point grid", "full": "the 13-point grid"}[b["grid"]]
     boxes = " and ".join(b["boxes"])
     return (f"{pts}; the K<=3 atlas in the {boxes} box{'es' if len(b['boxes']) > 1 else ''} with {b['starts']} "
-            f"Sobol starts per network; the degree-3 bound with {b['bound_starts']} starts; the ideal 0.98 row from the "
-            "atlas, bound and Table 2 sections")
+            "Sobol starts per network" + ("" if b["atlas_with_coil"] else " at the ideal motors") +
+            f"; the degree-3 bound with {b['bound_starts']} starts; at the paper's motor what the atlas, bound and "
+            "Table 2 sections solved")
 
 
 #: every section's budget (:mod:`studies.budget`); a section not listed gets ``Budget()`` (the same in both)
@@ -101,8 +102,9 @@ BUDGETS = {
                               + (f"at {', '.join(f'{v:g}' for v in b['speeds'])} m/s" if b["speeds"]
                                  else "at the study's speed"),
                     alone="hmdv bound --max-degree 6 --speed 10,20,30"),
-    "motor": Budget({"grid": "study", "starts": 2, "boxes": ["paper"], "bound_starts": 8},
-                    {"grid": "full", "starts": 16, "boxes": ["paper", "wide"], "bound_starts": 16},
+    "motor": Budget({"grid": "study", "starts": 2, "boxes": ["paper"], "bound_starts": 8, "atlas_with_coil": False},
+                    {"grid": "full", "starts": 16, "boxes": ["paper", "wide"], "bound_starts": 16,
+                     "atlas_with_coil": True},
                     _motor_text, alone="hmdv motor"),
 }
 
@@ -265,8 +267,9 @@ def section_motor(s: Study) -> dict:
     b, d = s.settings, s.out / "motor"
     known, sources = study_reuse(s.results, s.out, s.point)
     return _relative(run_motor(grid_name=b["grid"], starts=b["starts"], boxes=tuple(b["boxes"]),
-                               bound_starts=b["bound_starts"], point=s.point, scheduler=s.scheduler, out_dir=d,
-                               progress=s.progress, known=known, reuse=sources), s.out)
+                               bound_starts=b["bound_starts"], atlas_with_coil=b["atlas_with_coil"], point=s.point,
+                               scheduler=s.scheduler, out_dir=d, progress=s.progress, known=known, reuse=sources),
+                     s.out)
 
 
 #: the sections in the order they run and the report follows

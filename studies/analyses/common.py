@@ -34,10 +34,10 @@ UNITS = {"BA": "m/s²", "SWS": "m", "DTL": "N"}
 #: keyword arguments of each analysis for the two budgets (see the notes of :mod:`studies.analyses`)
 BUDGETS = {
     "quick": {
-        "speed_sweep": dict(speeds=PAPER_SPEEDS_M_S, n_starts=4),
+        "speed_sweep": dict(speeds=PAPER_SPEEDS_M_S, n_starts=2),
         "frequency_responses": dict(n_freq=200),
         "equivalent_damping_ratio": dict(n_freq=200),
-        "sensitivity_maps": dict(n=21, n_r=41),
+        "sensitivity_maps": dict(n=15, n_r=31),
         "time_domain": dict(speeds=PAPER_SPEEDS_M_S, duration_s=120.0, dt_s=2e-3),
     },
     "full": {

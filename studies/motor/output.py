@@ -89,9 +89,12 @@ def collect(rows: list[MotorRow], settings: dict, quick: bool, wall_s: float, n_
                 and (ref["candidates"].get(k) or {}).get("feasible")]
         moved = {k: [ref["candidates"][k]["network"], r["candidates"][k]["network"]] for k in both
                  if ref["candidates"][k]["network"] != r["candidates"][k]["network"]}
-        changes.append({"slug": r["slug"], "against": ref["slug"], "ranking": r["ranking"],
-                        "ideal_ranking": ref["ranking"],
-                        "ranking_changes": r["ranking"] != ref["ranking"],
+        # the orders are compared over the candidates both rows have (a budget may leave some out)
+        shared = set(r["candidates"]) & set(ref["candidates"])
+        order, ideal_order = ([k for k in x["ranking"] if k in shared] for x in (r, ref))
+        changes.append({"slug": r["slug"], "against": ref["slug"], "ranking": order,
+                        "ideal_ranking": ideal_order,
+                        "ranking_changes": order != ideal_order,
                         "networks_beat_z0_star": bool(r["beats_z0_star"]),
                         "ideal_networks_beat_z0_star": bool(ref["beats_z0_star"]),
                         "best_network_changes": moved,
@@ -162,7 +165,9 @@ def markdown(result: dict) -> str:
         "at each motor k_t k_e (N/A * V s/m) and coil R_m (ohm), L_m (H) in series with the network. "
         f"Atlas: every network of one resistor and at most {s['max_reactive']} reactive elements, solved in the "
         f"{' and the '.join(_boxes(s))} box" + ("es" if len(_boxes(s)) > 1 else "") +
-        ("" if "wide" in _boxes(s) else " (the wide box only where an earlier run's checkpoint held every network)") +
+        ("" if s.get("atlas_with_coil", True) else " at the ideal motors (with a coil: the nine and the bound)") +
+        ("" if "wide" in _boxes(s) and s.get("atlas_with_coil", True) else
+         "; the other atlas cells only where an earlier run's checkpoint held every network") +
         f"; the paper's nine on the paper's box. Multi-start IPOPT, {s['starts']} Sobol starts per network plus "
         f"the box corners, seed {s['seed']}" + (" (a small grid and few starts)" if s["quick"] else "") + ".",
         "A design is **buildable** when it is feasible and no element ends on the box "
@@ -200,12 +205,13 @@ def markdown(result: dict) -> str:
         lines.append("")
     v = result["verdicts"]
     lines += ["## Reading", ""]
-    lines.append("* Against the ideal motor of the same k_t k_e, a coil **" +
-                 ("changes" if v["z0_star_verdict_changes_with_coil"] else "does not change") +
-                 "** whether any network beats Z0*, the order of the feasible candidates **" +
-                 ("changes" if v["ranking_changes_with_coil"] else "does not change") +
-                 "**, and the best network of a kind (where both motors have a feasible one) **" +
-                 ("changes" if v["best_network_changes_with_coil"] else "does not change") + "**.")
+    if result["coil_changes"]:      # no verdict where the grid has no coil beside an ideal motor
+        lines.append("* Against the ideal motor of the same k_t k_e, a coil **" +
+                     ("changes" if v["z0_star_verdict_changes_with_coil"] else "does not change") +
+                     "** whether any network beats Z0*, the order of the feasible candidates **" +
+                     ("changes" if v["ranking_changes_with_coil"] else "does not change") +
+                     "**, and the best network of a kind (where both motors have a feasible one) **" +
+                     ("changes" if v["best_network_changes_with_coil"] else "does not change") + "**.")
     for ch in result["coil_changes"]:
         beat = "networks beat Z0*" if ch["networks_beat_z0_star"] else "no network beats Z0*"
         was = "networks beat Z0*" if ch["ideal_networks_beat_z0_star"] else "no network beats Z0*"

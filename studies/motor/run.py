@@ -123,7 +123,8 @@ def _poly(coeffs) -> str:
 def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPoint | None = None,
               scheduler: str | None = None, out_dir=DEFAULT_OUT, progress: bool = True, seed: int = DEFAULT_SEED,
               max_iter: int = MAX_ITER, with_bound: bool = True, write: bool = True, grid_name: str | None = None,
-              boxes=BOXES, bound_starts: int | None = None, known=None, reuse=None) -> dict:
+              boxes=BOXES, bound_starts: int | None = None, atlas_with_coil: bool = True, known=None,
+              reuse=None) -> dict:
     """Run (or resume) the motor study; returns the JSON-able result of :func:`studies.motor.output.collect`.
 
     Parameters
@@ -145,6 +146,9 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
         The boxes of the atlas columns (``"paper"``, ``"wide"``).
     bound_starts
         Random starts of the bound per degree and branch (default the bound's own).
+    atlas_with_coil
+        Solve the atlas columns at the grid points with a coil too; ``False`` leaves them to the nine
+        and the bound there (the bound covers every passive admittance of its degree).
     known
         ``{slug: {kind: Candidate}}``: candidates computed elsewhere, used instead of solving that kind
         at that grid point (``"Z0*"`` and ``"nine"``).
@@ -158,7 +162,8 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
     if bad or not boxes:
         raise InputError(f"boxes must be some of {', '.join(BOXES)}, got {', '.join(map(str, boxes)) or 'none'}")
     settings = {"starts": starts, "seed": int(seed), "max_iter": int(max_iter), "max_reactive": MAX_REACTIVE,
-                "explore_route": EXPLORE_ROUTE, "boxes": list(boxes), "bound_starts": bound_starts}
+                "explore_route": EXPLORE_ROUTE, "boxes": list(boxes), "bound_starts": bound_starts,
+                "atlas_with_coil": bool(atlas_with_coil)}
     known, reuse = known or {}, reuse or {}
     out = Path(out_dir)
     store = MotorStore(out / "motor.jsonl")
@@ -221,8 +226,9 @@ def _solve_point(g: GridPoint, base: OperatingPoint, settings: dict, scheduler, 
         sources = [Path(d) / "atlas.jsonl" for d in reuse.get(kind, ())]
         copy_records(sources, store, lambda r: r.point.key() == pt.key())
         read = sum(k in store for k in keys) - had
-        # a box outside the budget's still gets its column where the reused checkpoints hold every network
-        if box not in settings["boxes"] and had + read < len(keys):
+        # a column outside the budget's still comes where the reused checkpoints hold every network
+        solve = box in settings["boxes"] and (settings.get("atlas_with_coil", True) or not any(g.point(base).coil))
+        if not solve and had + read < len(keys):
             continue
         res = engine.run_atlas(max_reactive=settings["max_reactive"], starts=args[0], point=pt, scheduler=scheduler,
                                out_dir=out / kind, progress=progress, seed=args[1], max_iter=args[2],
