@@ -233,6 +233,22 @@ def test_speed_sweep_small(tmp_path):
     assert out["provenance"]["operating_point"] == POINT.to_dict()
 
 
+def test_speed_sweep_does_not_solve_again_at_the_speed_its_designs_were_optimised_at(tmp_path, z0_star):
+    calls = []
+
+    def solver(problem, x0=None, seed=0):
+        calls.append(problem)
+        return _cheap_solver(problem, x0, seed)
+
+    out = an.speed_sweep({"Z7": Z7_OPT}, speeds=(20.0,), out_dir=tmp_path, solver=solver, progress=False)
+    rows = {(r["suspension"], r["mode"]): r for r in out["rows"]}
+    assert calls == []
+    assert rows[("Z7", "reoptimised")]["values"] == Z7_OPT
+    z7 = evaluate(QuarterCar(resolve("Z7")), Z7_OPT, Road(speed_m_s=20.0), Vehicle())
+    assert rows[("Z7", "reoptimised")]["rms"]["DTL"] == pytest.approx(z7.DTL, rel=1e-12)
+    assert rows[("Z0*", "reoptimised")]["values"]["c"] == pytest.approx(z0_star.damping_Ns_per_m)
+
+
 def test_speed_sweep_follows_the_operating_point(tmp_path):
     """A non-default point reaches every row: its baseline damper is Z0's, its speed the reference."""
     point = OperatingPoint.at(speed_m_s=25.0, baseline_damping_Ns_per_m=1000.0, noise_intensity=0.5)

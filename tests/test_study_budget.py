@@ -127,3 +127,11 @@ def test_the_motor_study_reads_the_atlas_and_table2_sections_instead_of_solving(
     with pytest.raises(AssertionError, match="solved a network"):
         motor.run_motor(starts=0, point=point, scheduler="sync", out_dir=tmp_path / "motor", progress=False,
                         with_bound=False, write=False, boxes=("paper",), known=known, reuse=reuse)
+
+
+def test_the_manual_page_lists_every_budget_as_the_code_has_it():
+    from pathlib import Path
+
+    page = (Path(__file__).parent.parent / "docs" / "study.rst").read_text()
+    for name, budget in study.BUDGETS.items():
+        assert f"   * - {name}\n     - {budget.text('quick')}\n     - {budget.text('full')}\n" in page, name

@@ -93,7 +93,9 @@ def speed_sweep(optimised: dict | None = None, speeds=PAPER_SPEEDS_M_S, out_dir=
     reference_speed
         Speed of the fixed designs and of the fixed Z0*, m/s; None: the point's speed.
     reoptimise
-        Also re-solve each network (warm-started from its reference values) and retune Z0* at each speed.
+        Also re-solve each network (warm-started from its reference values) and retune Z0* at each speed;
+        at ``reference_speed`` itself the ``optimised`` designs are that optimum already and are not
+        solved again.
     point
         Operating point (vehicle, noise intensity, baseline damper, box); the speed is replaced by
         each of ``speeds``. Default :meth:`OperatingPoint.at`.
@@ -130,13 +132,16 @@ def speed_sweep(optimised: dict | None = None, speeds=PAPER_SPEEDS_M_S, out_dir=
         rows.append(_row(speed, "Z0*", "fixed", {"c": c_star_ref}, _rms(QuarterCar(None), {"c": c_star_ref}, at),
                          base, tuned_at_m_s=ref_speed))
         if reoptimise:
-            z = best_damper(at)
+            z = z_star_ref if speed == ref_speed else best_damper(at)
             rows.append(_row(speed, "Z0*", "reoptimised", {"c": z.damping_Ns_per_m}, z.rms, base,
                              tuned_at_m_s=speed))
         for net in networks:
             rows.append(_row(speed, net, "fixed", reference[net], _rms(QuarterCar(resolve(net)), reference[net], at),
                              base, tuned_at_m_s=ref_speed))
-            if reoptimise:
+            if reoptimise and optimised is not None and speed == ref_speed:
+                # the given designs were optimised at this very point: re-solving would repeat that work
+                rows.append(_row(speed, net, "reoptimised", reference[net], rows[-1].rms, base, tuned_at_m_s=speed))
+            elif reoptimise:
                 if (net, speed) not in runs:
                     problem = table2_problem(net, at)
                     runs[(net, speed)] = optimise(problem, solver, [_x_of(problem, reference[net])], seed)
