@@ -14,12 +14,14 @@ $(STAMP): pyproject.toml
 study: $(STAMP)
 	$(BIN)/hmdv study --out results
 
+# two pytest-xdist workers on 2 cores; the tests that start Dask stay in one group on one worker
+# (tests/conftest.py), so two clusters never compete
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n 2 --dist loadgroup
 
 # the quick subset while editing: no slow and no Dask tests
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -m "not slow and not dask"
+	$(BIN)/python -m pytest -n 2 --dist loadgroup -m "not slow and not dask"
 
 clean:
 	rm -rf $(VENV) results .pytest_cache
