@@ -16,6 +16,9 @@ imports nothing heavy, and neither does ``import formulations.errors``, which ev
   problem over all passive networks of that many reactive elements): :class:`BoundSpec`,
   :func:`bound_problem` -> :class:`BoundProblem`, its optima as :class:`OptimalAdmittance`
   (solve it with :func:`studies.run_bound`);
+* synthesis, a positive-real admittance or impedance as a verified transformerless R, L, C circuit:
+  :func:`synthesise` -> :class:`Realisation` (the best), :func:`synthesise_all` -> :class:`Synthesis`
+  (every realisation found, ranked); :class:`NotRealisable` for a function it refuses;
 * a design judged again (numpy RMS, Table 2 constraints, verdict): :func:`recheck` -> :class:`Recheck`;
 * errors: :class:`HmdvError` > :class:`InputError` (bad input; :class:`NetlistError` for
   networks and element values) and :class:`NotStable` (no finite RMS).
@@ -69,6 +72,12 @@ _EXPORTS = {
     "BoundProblem": "formulations.bound.problem",
     "bound_problem": "formulations.bound.problem",
     "OptimalAdmittance": "formulations.bound.admittance",
+    # synthesis: a positive-real function as a verified R, L, C circuit
+    "synthesise": "formulations.synthesis.pipeline",
+    "synthesise_all": "formulations.synthesis.pipeline",
+    "Realisation": "formulations.synthesis.result",
+    "Synthesis": "formulations.synthesis.result",
+    "NotRealisable": "formulations.synthesis.target",
 }
 
 __all__ = list(_EXPORTS)
@@ -102,3 +111,6 @@ if TYPE_CHECKING:   # for type checkers and IDEs; at run time the names load laz
     from formulations.problems.pareto import ParetoProblem, pareto_problem
     from formulations.problems.table2 import Table2, table2_problem
     from formulations.evaluation import Recheck, evaluate_at, recheck, suspension
+    from formulations.synthesis.pipeline import synthesise, synthesise_all
+    from formulations.synthesis.result import Realisation, Synthesis
+    from formulations.synthesis.target import NotRealisable

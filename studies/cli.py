@@ -17,7 +17,7 @@ from solvers.errors import SolverInputError
 #: sub-command modules, in the order ``hmdv --help`` lists them
 COMMANDS = (
     "evaluate", "networks", "bench_eval", "calibrate", "optimize", "table2", "bench",
-    "passivity", "pareto", "atlas", "bound", "study", "motor",
+    "passivity", "pareto", "atlas", "bound", "study", "motor", "synthesise",
 )
 
 

@@ -1,0 +1,27 @@
+"""Synthesis: from a positive-real admittance (or impedance) to a verified R, L, C circuit.
+
+Modules, one concept each:
+
+* :mod:`.target`      the check (positive real, degree, cancellation, spread) and the scaling
+* :mod:`.immittance`  the function in working precision, its Foster terms and real-part minimum
+* :mod:`.network`     series-parallel networks with values, merging, netlists
+* :mod:`.preamble`    the Foster-Cauer preamble
+* :mod:`.bott_duffin` the Bott-Duffin step for a minimum function
+* :mod:`.construct`   the recursion: preamble, then Bott-Duffin, always a circuit
+* :mod:`.candidates`  the networks step 3 tries (atlas, five-element biquadratic set)
+* :mod:`.match`       element values that make a given network the target
+* :mod:`.verify`      verification by the circuit model
+* :mod:`.result`      :class:`Realisation`, :class:`Synthesis`
+* :mod:`.pipeline`    :func:`synthesise`, :func:`synthesise_all`
+
+Examples
+--------
+>>> from formulations.synthesis import synthesise
+>>> synthesise([1, 1, 4], [1, 1, 1], networks=()).n_elements   # a minimum biquadratic, Bott-Duffin only
+8
+"""
+from .pipeline import synthesise, synthesise_all
+from .result import Realisation, Synthesis
+from .target import NotRealisable, Target, target
+
+__all__ = ["NotRealisable", "Realisation", "Synthesis", "Target", "synthesise", "synthesise_all", "target"]

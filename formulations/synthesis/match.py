@@ -1,0 +1,215 @@
+"""Network matching: element values that make a given network's admittance the target, if any exist.
+
+For every candidate (anything with a ``netlist``, e.g. :class:`~formulations.atlas.AtlasNetwork`,
+or netlist text) whose behaviour at s -> 0 and s -> inf is the target's (a pole, a zero or a
+finite nonzero value at each end, read from the network at random values), the element values
+are solved for by Levenberg-Marquardt from several seeded starts, in the logarithms of the scaled
+values (so they stay positive) on the relative error of Y(jw) at :func:`fit_frequencies` -- more
+equations (2 per frequency) than the 2n + 1 free coefficients of a degree-n function, so a
+solution is a match of the whole function, not of a few samples. A candidate is kept only if the
+fitted network reproduces the target to :data:`MATCH_RTOL` there; :mod:`.verify` then checks it
+on the 200-point grid. Networks with several resistors plug in unchanged (any iterable).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from formulations.model.netlist import Netlist
+
+from .immittance import working_precision
+
+#: a fit is a match when its largest relative error on the fit frequencies is below this
+MATCH_RTOL = 1e-10
+#: seeded starts per candidate (the first that matches ends the search)
+STARTS = 16
+#: Levenberg-Marquardt iterations (all starts advance together); a start that matches converges in far fewer
+MAX_ITERATIONS = 160
+#: every this many iterations the starts that are stuck (no match in sight) are drawn again
+RESTART_EVERY = 40
+#: iterations spent polishing once a start is under :data:`MATCH_RTOL`
+POLISH = 6
+#: log-values are kept within +-LOG_LIMIT (scaled values e^-30 .. e^30)
+LOG_LIMIT = 30.0
+#: half-width, in natural-log units, of the box the starts are drawn from (values e^-3 .. e^3)
+START_SPREAD = 3.0
+
+
+@dataclass(frozen=True)
+class Match:
+    """A candidate network with the scaled element values that reproduce the target."""
+
+    name: str | None
+    netlist: str
+    values: dict
+    max_rel_error: float
+
+
+def end_behaviour(evaluate) -> tuple[int, int]:
+    """``(order at 0, order at inf)`` of Y ~ s^k: -1 a pole, 0 finite nonzero, +1 a zero."""
+    lo, hi = evaluate(np.array([1e-6j, 1e-5j])), evaluate(np.array([1e5j, 1e6j]))
+    return tuple(int(round(math.log10(abs(b) / abs(a)))) for a, b in (lo, hi))
+
+
+def fit_frequencies(degree: int, lo: float = 0.05, hi: float = 20.0) -> np.ndarray:
+    """Log-spaced scaled frequencies, three per free coefficient of a degree-``degree`` function."""
+    return np.logspace(math.log10(lo), math.log10(hi), max(12, 3 * (2 * degree + 1)))
+
+
+@working_precision
+def _target_values(f, omega) -> np.ndarray:
+    return np.array([complex(f.at(1j * w)) for w in omega])
+
+
+def match(f, networks, seed: int = 0, starts: int = STARTS) -> list[Match]:
+    """Every candidate of ``networks`` that realises the scaled admittance ``f`` (an :class:`Immittance`).
+
+    Parameters
+    ----------
+    f : Immittance
+        The target, scaled (:meth:`.target.Target.scaled`), kind ``"Y"``.
+    networks : iterable
+        Objects with ``netlist`` (and optionally ``name``) or netlist texts.
+    seed : int
+        Seed of the starts.
+    """
+    omega = fit_frequencies(f.degree)
+    yt = _target_values(f, omega)
+    want = end_behaviour(lambda s: np.array([complex(f.at(complex(x))) for x in s]))
+    rng = np.random.default_rng(seed)
+    out = []
+    for cand in networks:
+        text = cand if isinstance(cand, str) else cand.netlist
+        name = None if isinstance(cand, str) else getattr(cand, "name", None)
+        net = Netlist.parse(text)
+        probe = NodalModel(net)
+        values = np.exp(rng.uniform(-1, 1, len(net.names)))
+        if end_behaviour(lambda s: probe.evaluate(values, s)) != want:
+            continue
+        m = _fit(net, omega, yt, rng, starts)
+        if m is not None:
+            out.append(Match(name, text, m[0], m[1]))
+    return out
+
+
+class NodalModel:
+    """Y(jw) of one netlist at a batch of value sets, with its gradient in the log-values.
+
+    The same nodal analysis as :meth:`Netlist.admittance` (terminal ``b`` the reference), kept in
+    arrays so that a fit evaluates many starts at once; by Tellegen's theorem dY/dy_e = u_e^2 for
+    the branch voltage u_e at unit terminal voltage, and dy_e / d log v_e = -y_e (R, L) or +y_e
+    (C), which gives the Jacobian from the same solve.
+    """
+
+    def __init__(self, net: Netlist):
+        nodes = ["a", *net.internal_nodes]
+        index = {n: i for i, n in enumerate(nodes)}
+        self.names = net.names
+        self.incidence = np.zeros((len(net.elements), len(nodes)))
+        for e, el in enumerate(net.elements):
+            for node, sign in ((el.node_p, 1.0), (el.node_n, -1.0)):
+                if node in index:
+                    self.incidence[e, index[node]] = sign
+        self.n = len(nodes)
+        self.stamps = np.einsum("ei,ej->eij", self.incidence, self.incidence).reshape(len(net.elements), -1)
+        kinds = np.array([el.kind for el in net.elements])
+        self.sign = np.where(kinds == "C", 1.0, -1.0)
+        self.kinds = kinds
+
+    def evaluate(self, values, s, gradient: bool = False):
+        """Y at ``values`` (elements,) or (batch, elements) and frequencies ``s``: (..., frequencies)."""
+        values = np.asarray(values, dtype=float)
+        v = values[..., None, :]
+        sc = s[:, None]
+        y = np.where(self.kinds == "R", (1 / v) + 0j * sc, np.where(self.kinds == "L", 1 / (sc * v), sc * v))
+        m = (y @ self.stamps).reshape(*y.shape[:-1], self.n, self.n)
+        if self.n == 1:
+            out = m[..., 0, 0]
+            u = np.broadcast_to(self.incidence[:, 0], y.shape)
+        else:
+            inner = -_solve(m[..., 1:, 1:], m[..., 1:, :1])[..., 0]                # internal voltages, v_a = 1
+            volts = np.concatenate([np.ones(inner.shape[:-1] + (1,)), inner], axis=-1)
+            u = volts @ self.incidence.T                                             # branch voltages
+            out = m[..., 0, 0] + np.einsum("...i,...i->...", m[..., 0, 1:], inner)
+        if not gradient:
+            return out
+        return out, self.sign * y * u ** 2
+
+
+def _solve(a, b):
+    """Batched solve; a singular member (values at the ends of their range) gives NaN, not an error."""
+    try:
+        return np.linalg.solve(a, b)
+    except np.linalg.LinAlgError:
+        out = np.full(np.broadcast_shapes(a.shape[:-2], b.shape[:-2]) + b.shape[-2:], np.nan, dtype=complex)
+        for idx in np.ndindex(out.shape[:-2]):
+            try:
+                out[idx] = np.linalg.solve(a[idx], b[idx])
+            except np.linalg.LinAlgError:
+                pass
+        return out
+
+
+def _fit(net: Netlist, omega, yt, rng, starts: int):
+    """Levenberg-Marquardt on every start at once; the first start under :data:`MATCH_RTOL` wins."""
+    model, s, scale = NodalModel(net), 1j * omega, np.abs(yt)
+    n = len(model.names)
+
+    def residual(x, gradient=False):
+        with np.errstate(all="ignore"):
+            out = model.evaluate(np.exp(x), s, gradient)
+        y, g = out if gradient else (out, None)
+        r = (y - yt) / scale
+        r = np.concatenate([r.real, r.imag], axis=-1)
+        bad = ~np.all(np.isfinite(r), axis=-1)
+        r[bad] = 1e6
+        if not gradient:
+            return r
+        g = g / scale[:, None]
+        j = np.concatenate([g.real, g.imag], axis=-2)
+        j[bad] = 0.0
+        return r, j
+
+    x = rng.uniform(-START_SPREAD, START_SPREAD, (starts, n))
+    lam = np.full(starts, 1e-2)
+    r, j = residual(x, True)
+    cost = np.sum(r * r, axis=-1)
+    polish = None
+    for it in range(MAX_ITERATIONS):
+        err = np.max(np.abs(r), axis=-1)
+        if it and it % RESTART_EVERY == 0 and polish is None:
+            # the starts stuck in a local minimum start again elsewhere: more starts at the cost of one batch
+            stuck = err > 1e-6
+            x[stuck] = rng.uniform(-START_SPREAD, START_SPREAD, (int(stuck.sum()), n))
+            lam[stuck] = 1e-2
+            r_s, j_s = residual(x[stuck], True)
+            r[stuck], j[stuck] = r_s, j_s
+            cost[stuck] = np.sum(r_s * r_s, axis=-1)
+            err = np.max(np.abs(r), axis=-1)
+        if np.min(err) < MATCH_RTOL:
+            polish = POLISH if polish is None else polish - 1
+            if polish == 0 or np.min(err) < 1e-14:
+                k = int(np.argmin(err))
+                return dict(zip(model.names, np.exp(x[k]))), float(err[k])
+        jtj = np.swapaxes(j, -1, -2) @ j
+        g = np.einsum("kmp,km->kp", j, r)
+        damped = jtj + lam[:, None, None] * (np.eye(n) * np.maximum(np.diagonal(jtj, axis1=-2, axis2=-1), 1e-12)[:, None, :])
+        step = -_solve(damped, g[..., None])[..., 0].real
+        step = np.where(np.isfinite(step), step, 0.0)
+        trial = np.clip(x + step, -LOG_LIMIT, LOG_LIMIT)
+        r_new, j_new = residual(trial, True)
+        cost_new = np.sum(r_new * r_new, axis=-1)
+        better = cost_new < cost
+        x = np.where(better[:, None], trial, x)
+        r = np.where(better[:, None], r_new, r)
+        j = np.where(better[:, None, None], j_new, j)
+        cost = np.where(better, cost_new, cost)
+        lam = np.clip(np.where(better, lam / 3, lam * 4), 1e-12, 1e12)
+    err = np.max(np.abs(r), axis=-1)
+    k = int(np.argmin(err))
+    return (dict(zip(model.names, np.exp(x[k]))), float(err[k])) if err[k] < MATCH_RTOL else None
+
+
+__all__ = ["MATCH_RTOL", "Match", "NodalModel", "STARTS", "end_behaviour", "fit_frequencies", "match"]

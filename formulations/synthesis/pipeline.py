@@ -1,0 +1,146 @@
+"""Synthesis in order: check, construct, match, verify, rank.
+
+1. :func:`.target.target` checks the function (positive real, degree, scaling) and scales it.
+2. :func:`.construct.alternatives`: the Foster-Cauer preamble and, for what it leaves, Bott-Duffin --
+   always a transformerless network.
+3. :func:`.match.match` over the candidates (:func:`.candidates.default_candidates`: the atlas's
+   networks of the function's degree and, for a biquadratic, the five-element networks with
+   several resistors; or the caller's ``networks``).
+4. Each is put back in SI, verified by the circuit model (:func:`.verify.max_relative_error`, at
+   most :data:`~.verify.VERIFY_RTOL`; any element value not positive refuses it too) and ranked
+   (:attr:`.result.Realisation.rank_key`).
+"""
+from __future__ import annotations
+
+import time
+
+from formulations.atlas import canonical_name
+from formulations.errors import InputError
+from formulations.model.vehicle import Vehicle
+
+from .candidates import atlas_candidates, biquadratic_candidates
+from .construct import alternatives
+from .match import match
+from .network import to_netlist
+from .result import Realisation, Synthesis
+from .target import Target, target
+from .verify import VERIFY_RTOL, max_relative_error
+
+TRANSFORMERS_REFUSED = ("--allow-transformers: transformer (Brune, Darlington) synthesis is not implemented; "
+                        "every realisation here is transformerless (Bott-Duffin)")
+
+
+def synthesise_all(num, den, kind: str = "admittance", *, networks=None, motor_constant: float | None = None,
+                   allow_transformers: bool = False, seed: int = 0) -> Synthesis:
+    """Every verified realisation of a positive-real function, ranked.
+
+    Parameters
+    ----------
+    num, den : sequence of float or str
+        Coefficients, highest power first, SI (the grammar of ``hmdv passivity --coeffs``).
+    kind : {"admittance", "impedance"}
+        What num/den is: the network's admittance (S) or impedance (ohm).
+    networks : iterable, optional
+        Candidates for matching (objects with ``netlist`` and ``name``, or netlist texts); default
+        the atlas's networks of the function's degree (and, for degree 2, the five-element set).
+    motor_constant : float, optional
+        k_t k_e for the mechanical units (default: Table 1's, 0.9801).
+    allow_transformers : bool
+        Refused: transformer synthesis is not implemented.
+    seed : int
+        Seed of the matcher's starts.
+
+    Returns
+    -------
+    Synthesis
+
+    Raises
+    ------
+    NotRealisable
+        (an :class:`InputError`) for a function the check refuses.
+
+    Examples
+    --------
+    The textbook minimum biquadratic Z = (s^2 + s + 1) / (s^2 + s + 4), without matching (``networks=()``):
+
+    >>> s = synthesise_all([1, 1, 4], [1, 1, 1], networks=())
+    >>> [(r.method, r.n_elements, r.n_resistors) for r in s.realisations][:1]
+    [('bott-duffin', 8, 2)]
+    """
+    if allow_transformers:
+        raise InputError(TRANSFORMERS_REFUSED)
+    t0 = time.perf_counter()
+    kk = Vehicle().motor_constant if motor_constant is None else float(motor_constant)
+    t = target(num, den, kind)
+    f = t.scaled()
+    found = []
+    for built in alternatives(f):
+        _, text, values = to_netlist(built.network)
+        values = {n: t.to_si(n[0], v) for n, v in values.items()}
+        found.append((text, values, "bott-duffin" if built.bott_duffin_steps else "preamble", _name(text),
+                      built.bott_duffin_steps))
+    # the five-element networks are for the biquadratics the preamble alone cannot finish (non-regular)
+    non_regular = any(steps for *_, steps in found)
+    groups = [(networks, "network")] if networks is not None else \
+        [(atlas_candidates(t.degree), "atlas")] + \
+        ([(biquadratic_candidates(), "biquadratic")] if t.degree == 2 and non_regular else [])
+    for cands, method in groups:
+        for m in match(f, cands, seed=seed):
+            found.append((m.netlist, {n: t.to_si(n[0], v) for n, v in m.values.items()}, method,
+                          m.name or _name(m.netlist), 0))
+    kept, refused, seen = [], [], set()
+    for text, values, method, title, steps in found:
+        key = (title, tuple(sorted(f"{v:.9e}" for v in values.values())))
+        if key in seen:
+            continue
+        seen.add(key)
+        err = max_relative_error(text, values, t)
+        if err <= VERIFY_RTOL:
+            kept.append(Realisation(text, values, method, title, err, kk, steps))
+        else:
+            refused.append({"netlist": text, "method": method, "max_rel_error": err,
+                            "why": f"verification error {err:.2g} > {VERIFY_RTOL:g}"})
+    if not kept:
+        raise InputError("no realisation passed the verification (" +
+                         "; ".join(f"{r['method']}: {r['why']}" for r in refused) + ")")
+    kept.sort(key=lambda r: r.rank_key)
+    return Synthesis(t, tuple(kept), tuple(refused), time.perf_counter() - t0)
+
+
+def _name(netlist: str) -> str | None:
+    """The atlas's canonical name of a series-parallel or bridge netlist (None for other graphs)."""
+    try:
+        return canonical_name(netlist)
+    except InputError:
+        return None
+
+
+def synthesise(num, den, kind: str = "admittance", **options) -> Realisation:
+    """The best verified realisation of a positive-real admittance (or impedance).
+
+    Parameters
+    ----------
+    num, den : sequence of float or str
+        Coefficients, highest power first, SI.
+    kind : {"admittance", "impedance"}
+    **options
+        As for :func:`synthesise_all` (``networks``, ``motor_constant``, ``allow_transformers``, ``seed``).
+
+    Returns
+    -------
+    Realisation
+        The first of :func:`synthesise_all`'s ranking: no transformer, fewest elements, fewest
+        resistors, smallest spread of values.
+
+    Examples
+    --------
+    Y = s / (s + 1) siemens is Z = 1 + 1/s: a 1-ohm resistor in series with a 1-F capacitor:
+
+    >>> r = synthesise([1, 0], [1, 1])
+    >>> r.name, sorted((k, round(v, 6)) for k, v in r.values.items()), r.max_rel_error < 1e-9
+    ('R + C1', [('C1', 1.0), ('R', 1.0)], True)
+    """
+    return synthesise_all(num, den, kind, **options).best
+
+
+__all__ = ["TRANSFORMERS_REFUSED", "Target", "synthesise", "synthesise_all"]

@@ -1,0 +1,131 @@
+"""Typed results of synthesis: one verified network (:class:`Realisation`), all of them ranked (:class:`Synthesis`)."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from formulations.model.mechanical import mechanical_element
+
+#: how each realisation was found
+METHODS = {"preamble": "Foster-Cauer preamble only", "atlas": "an atlas network matched",
+           "biquadratic": "a five-element biquadratic network matched",
+           "bott-duffin": "Bott-Duffin (with the preamble)", "network": "a given network matched"}
+
+
+@dataclass(frozen=True)
+class Realisation:
+    """A network of R, L and C whose admittance is the target's, verified.
+
+    Attributes
+    ----------
+    netlist : str
+        Netlist text (terminals ``a``, ``b``).
+    values : dict
+        Element values, SI (ohm, H, F).
+    method : str
+        One of :data:`METHODS`.
+    name : str or None
+        The series-parallel (or bridge) name, e.g. ``"R | (L1 + C1)"``.
+    max_rel_error : float
+        Largest relative error of the netlist's admittance on the verification grid.
+    motor_constant : float
+        k_t k_e used for :meth:`mechanical`.
+    bott_duffin_steps : int
+    transformers : int
+        Always 0 (transformers are not synthesised).
+
+    Examples
+    --------
+    >>> r = Realisation("a-b:R a-b:C1", {"R": 2.0, "C1": 0.5}, "preamble", "R | C1", 1e-16, 0.9801)
+    >>> r.n_elements, r.n_resistors, r.mechanical()["C1"]
+    (2, 1, {'element': 'inerter', 'value': 0.49005, 'unit': 'kg'})
+    """
+
+    netlist: str
+    values: dict
+    method: str
+    name: str | None
+    max_rel_error: float
+    motor_constant: float
+    bott_duffin_steps: int = 0
+    transformers: int = 0
+
+    @property
+    def n_elements(self) -> int:
+        return len(self.values)
+
+    @property
+    def n_resistors(self) -> int:
+        return sum(n[0] == "R" for n in self.values)
+
+    @property
+    def n_reactive(self) -> int:
+        return self.n_elements - self.n_resistors
+
+    @property
+    def spread_decades(self) -> float:
+        """Largest, over the element kinds, of log10(max / min) of the values of that kind."""
+        out = 0.0
+        for kind in "RLC":
+            v = [x for n, x in self.values.items() if n[0] == kind]
+            if len(v) > 1:
+                out = max(out, math.log10(max(v) / min(v)))
+        return out
+
+    @property
+    def rank_key(self) -> tuple:
+        """No transformers first, then fewest elements, fewest resistors, smallest spread."""
+        return (self.transformers, self.n_elements, self.n_resistors, self.spread_decades)
+
+    def mechanical(self) -> dict:
+        """Each element through the motor: ``{name: {"element", "value", "unit"}}``."""
+        return {n: mechanical_element(n, v, self.motor_constant) for n, v in self.values.items()}
+
+    def to_dict(self) -> dict:
+        return {"netlist": self.netlist, "values": dict(self.values), "method": self.method, "name": self.name,
+                "n_elements": self.n_elements, "n_resistors": self.n_resistors, "n_reactive": self.n_reactive,
+                "transformers": self.transformers, "max_rel_error": self.max_rel_error,
+                "bott_duffin_steps": self.bott_duffin_steps, "spread_decades": self.spread_decades,
+                "motor_constant": self.motor_constant, "mechanical": self.mechanical()}
+
+
+@dataclass(frozen=True)
+class Synthesis:
+    """Every verified realisation of one target, ranked (:attr:`Realisation.rank_key`).
+
+    Attributes
+    ----------
+    target : Target
+    realisations : tuple of Realisation
+        Ranked, best first (never empty: the construction always gives one).
+    refused : tuple of dict
+        Realisations found but refused by the verification, with the reason.
+    wall_s : float
+
+    Examples
+    --------
+    >>> from formulations.synthesis import synthesise_all
+    >>> s = synthesise_all([1, 3], [1, 2])          # Y = (s + 3) / (s + 2)
+    >>> s.best.name, sorted(s.to_dict())[:3]
+    ('R1 | (R2 + L1)', ['kind', 'positive_real', 'positive_real_reason'])
+    """
+
+    target: object
+    realisations: tuple
+    refused: tuple = field(default_factory=tuple)
+    wall_s: float = 0.0
+
+    @property
+    def best(self) -> Realisation:
+        return self.realisations[0]
+
+    def to_dict(self) -> dict:
+        """The ``hmdv synthesise --json`` shape."""
+        t = self.target.to_dict()
+        return {"target": {"num": t["num"], "den": t["den"]}, "kind": t["kind"], "positive_real": True,
+                "positive_real_reason": self.target.algebraic.reason, "target_detail": t,
+                "realisations": [r.to_dict() for r in self.realisations], "refused": list(self.refused),
+                "wall_s": self.wall_s}
+
+
+__all__ = ["METHODS", "Realisation", "Synthesis"]

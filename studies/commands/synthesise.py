@@ -1,0 +1,150 @@
+"""``hmdv synthesise``: a positive-real admittance (or impedance) as a verified R, L, C circuit.
+
+The function comes from coefficients (the grammar of ``hmdv passivity --coeffs``), from an optimum
+of ``hmdv bound`` (its ``bound.json`` and a degree; the circuit is then also put back into the
+loop and its J set beside the bound's), or from a network at given values (a round trip). See
+:mod:`formulations.synthesis` for the steps.
+"""
+from __future__ import annotations
+
+import json
+
+from formulations.model.vehicle import Vehicle
+from formulations.operating_point import OperatingPoint
+from formulations.paper.presets import resolve
+from formulations.passivity import Admittance
+from formulations.synthesis import synthesise_all
+from formulations.synthesis.pipeline import TRANSFORMERS_REFUSED
+from formulations.synthesis.target import KINDS, MAX_DEGREE
+from formulations.synthesis.verify import VERIFY_RTOL
+from studies.commands.passivity import parse_coeffs
+from studies.options import UsageError, add_network_args, emit, int_at_least, positive_float, values_from
+from studies.synthesis import loop_J
+
+
+def register(sub):
+    p = sub.add_parser(
+        "synthesise", help="a positive-real admittance or impedance as a verified R, L, C circuit",
+        description="Synthesise a transformerless R, L, C network whose admittance (or impedance) is the given "
+                    "positive-real function: the exact positive-real test first, then the Foster-Cauer preamble, "
+                    "the atlas networks of the function's degree and (for a non-regular biquadratic) the "
+                    "five-element networks matched exactly, and Bott-Duffin for what is left -- always a circuit "
+                    f"for degrees up to {MAX_DEGREE}. Every realisation is verified from its netlist at 200 "
+                    f"frequencies (relative error at most {VERIFY_RTOL:g}) and ranked: fewest elements, fewest "
+                    "resistors, smallest spread of values. Values in SI and through the motor as spring, damper "
+                    "and inerter.")
+    src = p.add_mutually_exclusive_group()
+    src.add_argument("--coeffs", metavar="SPEC", help='num/den from coefficients, highest power first, SI: '
+                                                       '"num=a2,a1,a0;den=b2,b1,b0"')
+    src.add_argument("--bound-result", metavar="FILE", help="bound.json written by hmdv bound --out DIR (with "
+                                                            "--degree): its optimum of that degree")
+    add_network_args(p, passive=False, required=False, values=True,
+                     network_help="preset Z1..Z9 (with --values or --paper-values): its admittance, a round trip")
+    p.add_argument("--degree", type=int_at_least(0), default=None, metavar="N",
+                   help="the degree of the --bound-result optimum (0..6)")
+    p.add_argument("--kind", choices=KINDS, default="admittance",
+                   help="what --coeffs gives: the network's admittance Y in S (default) or impedance Z = 1/Y in ohm")
+    p.add_argument("--motor-constant", type=positive_float, default=None, metavar="KK",
+                   help="k_t k_e for the mechanical units, N/A * V s/m, positive (default: the bound run's, "
+                        "else 0.9801, Table 1)")
+    p.add_argument("--allow-transformers", action="store_true",
+                   help="allow ideal transformers (Brune, Darlington): not implemented, refused")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def _read_bound(path: str, degree) -> tuple[list, list, dict, dict]:
+    if degree is None:
+        raise UsageError("--bound-result needs --degree N")
+    try:
+        with open(path) as fh:
+            data = json.load(fh)
+    except OSError as exc:
+        raise UsageError(f"cannot read {path}: {exc.strerror}") from None
+    except json.JSONDecodeError as exc:
+        raise UsageError(f"{path} is not JSON: {exc.msg} (line {exc.lineno})") from None
+    if not isinstance(data, dict) or not isinstance(data.get("degrees"), list) or "operating_point" not in data:
+        raise UsageError(f"{path} is not a bound result (bound.json with \"degrees\" and \"operating_point\")")
+    d = next((d for d in data["degrees"] if isinstance(d, dict) and d.get("n") == degree), None)
+    if d is None or not isinstance(d.get("admittance"), dict):
+        have = [str(x.get("n")) for x in data["degrees"] if isinstance(x, dict) and x.get("admittance")]
+        raise UsageError(f"{path} has no optimum of degree {degree} (it has {', '.join(have) or 'none'})")
+    return d["admittance"]["num"], d["admittance"]["den"], d, data["operating_point"]
+
+
+def run(args) -> int:
+    if args.allow_transformers:
+        raise UsageError(TRANSFORMERS_REFUSED)
+    sources = [o for o, v in (("--coeffs", args.coeffs), ("--bound-result", args.bound_result),
+                              ("--network", args.network), ("--netlist", args.netlist)) if v is not None]
+    if len(sources) != 1:
+        raise UsageError("give exactly one of --coeffs, --bound-result FILE --degree N, --network/--netlist with "
+                         f"--values (got {', '.join(sources) or 'none'})")
+    if args.degree is not None and args.bound_result is None:
+        raise UsageError("--degree goes with --bound-result")
+    if args.kind != "admittance" and args.coeffs is None:
+        raise UsageError("--kind goes with --coeffs (the other sources give an admittance)")
+    given = network_values = None
+    point = None
+    if args.coeffs is not None:
+        num, den = parse_coeffs(args.coeffs)
+    elif args.bound_result is not None:
+        num, den, given, op = _read_bound(args.bound_result, args.degree)
+        point = OperatingPoint.from_dict(op)
+    else:
+        netlist = resolve(args.network if args.network is not None else args.netlist)
+        network_values = values_from(args, netlist)
+        y = Admittance.from_netlist(netlist, network_values)
+        num, den = y.num.all_coeffs(), y.den.all_coeffs()
+        given = {"netlist": netlist.text(), "values": network_values, "n_elements": len(netlist.names)}
+    if (args.values is not None or args.paper_values) and network_values is None:
+        raise UsageError("--values and --paper-values go with --network or --netlist")
+    kk = args.motor_constant or (point.motor_constant if point is not None else Vehicle().motor_constant)
+    result = synthesise_all(num, den, args.kind, motor_constant=kk)
+    payload = result.to_dict()
+    loop = None
+    if point is not None:
+        best = result.best
+        J = loop_J(best.netlist, best.values, point)
+        loop = {"speed_m_s": point.speed_m_s, "J_bound": given["J"], "J_circuit": J,
+                "rel": None if J is None or not given["J"] else J / given["J"] - 1}
+        payload["loop"] = loop
+    if network_values is not None:
+        payload["given_network"] = given
+    emit(args, payload, text(result, loop, given if network_values is not None else None))
+    return 0
+
+
+def text(result, loop=None, given=None) -> str:
+    """Human-readable synthesis result."""
+    t = result.target
+    num, den = t.given()
+    what = "Y(s) (S)" if t.kind == "admittance" else "Z(s) (ohm)"
+    lines = [f"target {what} = num/den, highest power first (den monic):",
+             f"  num: {', '.join(f'{c:.6g}' for c in num)}", f"  den: {', '.join(f'{c:.6g}' for c in den)}",
+             f"  McMillan degree {t.degree}; {t.algebraic.reason}"]
+    if t.cancelled:
+        lines.append(f"  cancelled within tolerance: {len(t.cancelled)} pole-zero pair(s)")
+    if given is not None:
+        lines.append(f"given network: {given['netlist']} ({given['n_elements']} elements)")
+    lines += ["realisations, ranked (no transformers, fewest elements, fewest resistors, smallest spread):",
+              "  #  method       elements  R  reactive  max rel error  spread (dec)  network"]
+    for i, r in enumerate(result.realisations, 1):
+        lines.append(f"  {i:<2} {r.method:<12} {r.n_elements:<9} {r.n_resistors:<2} {r.n_reactive:<9} "
+                     f"{r.max_rel_error:<14.2g} {r.spread_decades:<13.1f} {r.name or r.netlist}")
+    best = result.best
+    lines += [f"best: {best.netlist}",
+              f"  element  value (SI)       through the motor (k_t k_e = {best.motor_constant:g})"]
+    mech = best.mechanical()
+    unit = {"R": "ohm", "L": "H", "C": "F"}
+    for name, v in best.values.items():
+        m = mech[name]
+        lines.append(f"  {name:<8} {v:<11.6g} {unit[name[0]]:<4} {m['element']} {m['value']:.6g} {m['unit']}")
+    for r in result.refused:
+        lines.append(f"refused: {r['method']} ({r['why']})")
+    if loop is not None:
+        jc = "not stable" if loop["J_circuit"] is None else f"{loop['J_circuit']:.9f}"
+        lines.append(f"in the loop at {loop['speed_m_s']:g} m/s: J of the bound {loop['J_bound']:.9f}, "
+                     f"J of the circuit {jc}" + ("" if loop["rel"] is None else f" (relative {loop['rel']:+.1e})"))
+    lines.append(f"wall time {result.wall_s:.2f} s")
+    return "\n".join(lines)
