@@ -71,7 +71,7 @@ def degree_circuit(bound: dict, n: int) -> dict:
             "reproduces": J is not None and d["J"] is not None and abs(J / d["J"] - 1) <= REPRODUCES_RTOL,
             "best": best.to_dict(), "realisations": len(s.realisations),
             "methods": sorted({r.method for r in s.realisations}), "atlas_best": _atlas_best(bound, n),
-            "outside_box": outside, "buildable": not outside, "box": box.name,
+            "outside_box": outside, "buildable": not outside, "box": point.box.name,
             "synthesis_s": synth_s, "loop_s": time.perf_counter() - t0}
 
 

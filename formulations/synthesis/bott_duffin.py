@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import mpmath
 
-from .immittance import DUAL, ZERO, Immittance, SynthesisError, add, divide, roots, scale, shift
+from .immittance import DUAL, ZERO, Immittance, SynthesisError, add, divide, roots, scale, shift, working_precision
 from .network import Network, over_s, times_s, total
 
 
@@ -31,6 +31,7 @@ def richards_points(f: Immittance, ell) -> list:
     return sorted(z.real for z in roots(eq) if z.real > 0 and abs(z.imag) <= ZERO ** 0.5 * abs(z))
 
 
+@working_precision
 def split(f: Immittance, w0) -> list[tuple]:
     """The Bott-Duffin steps at ``w0``: ``[(kind, k, F(k), F(k) R, F(k) / R)]``, one per Richards point."""
     x = f.at(1j * w0).imag

@@ -160,6 +160,7 @@ class Immittance:
     def at(self, s):
         return value(self.num, s) / value(self.den, s)
 
+    @working_precision
     def reduced(self) -> "Immittance":
         """F with the factors common to N and D (to :data:`ZERO`) cancelled: a step may create them."""
         if self.is_zero or len(self.num) < 2 or len(self.den) < 2:
@@ -220,6 +221,7 @@ class Immittance:
         num = add(self.num, scale(d1, -a))[:-1] or [mpmath.mpf(0)]
         return Immittance.of(_cleaned(num, self.num), d1, self.kind)
 
+    @working_precision
     def axis_poles(self) -> list:
         """``[(w, r)]``: the poles at +-j w (w > 0) with F ~ r s / (s^2 + w^2) there (r = 2 x residue)."""
         out = []
@@ -245,6 +247,7 @@ class Immittance:
         return d.pole_at_infinity() is not None or d.pole_at_zero() is not None or bool(d.axis_poles())
 
     # -- the real part on the axis ------------------------------------------------------------
+    @working_precision
     def real_part_minimum(self):
         """``(m, w)``: min over w in [0, inf] of Re F(jw) and where (``w`` None means w -> inf).
 

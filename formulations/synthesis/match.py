@@ -53,8 +53,9 @@ def end_behaviour(evaluate) -> tuple[int, int]:
     return tuple(int(round(math.log10(abs(b) / abs(a)))) for a, b in (lo, hi))
 
 
-def fit_frequencies(degree: int, lo: float = 0.05, hi: float = 20.0) -> np.ndarray:
-    """Log-spaced scaled frequencies, three per free coefficient of a degree-``degree`` function."""
+def fit_frequencies(degree: int, lo: float = 0.0517, hi: float = 19.3) -> np.ndarray:
+    """Log-spaced scaled frequencies, three per free coefficient of a degree-``degree`` function (the ends are
+    off round numbers, where a scaled pole or zero on the axis may sit)."""
     return np.logspace(math.log10(lo), math.log10(hi), max(12, 3 * (2 * degree + 1)))
 
 
@@ -75,6 +76,9 @@ def match(f, networks, seed: int = 0, starts: int = STARTS) -> list[Match]:
     seed : int
         Seed of the starts.
     """
+    networks = list(networks)
+    if not networks:
+        return []
     omega = fit_frequencies(f.degree)
     yt = _target_values(f, omega)
     want = end_behaviour(lambda s: np.array([complex(f.at(complex(x))) for x in s]))

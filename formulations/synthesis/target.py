@@ -209,12 +209,18 @@ def target(num, den, kind: str = "admittance") -> Target:
                  + ("w -> inf" if alg.at_omega is None else f"w = {alg.at_omega:.4g} rad/s"))
         raise NotRealisable(f"not positive real: {alg.reason}{worst}")
     w0 = float(y.frequency_scale)
-    y0 = abs(complex(_evaluate(y, w0)))
+    y0 = _admittance_scale(y, w0)
     t = Target(y=y, kind=kind, algebraic=alg, w0=w0, y0=y0, cancelled=tuple(cancelled))
     if t.spread_decades > MAX_SPREAD_DECADES:
         raise NotRealisable(f"poles and zeros spread over {t.spread_decades:.1f} decades (at most "
                             f"{MAX_SPREAD_DECADES:g}): no frequency scaling makes the element values reliable")
     return t
+
+
+def _admittance_scale(y: Admittance, w0: float) -> float:
+    """The geometric mean of |Y(j w)| at four frequencies around w0 (a pole or zero on the axis may sit at w0)."""
+    logs = [math.log(abs(complex(_evaluate(y, w0 * xi)))) for xi in (0.31, 0.57, 1.73, 3.13)]
+    return math.exp(sum(logs) / len(logs))
 
 
 @working_precision

@@ -1,0 +1,138 @@
+"""Exact references for the synthesis tests, independent of :mod:`formulations.synthesis`.
+
+* :func:`random_pr`: seeded positive-real functions with rational coefficients, built the Gewertz
+  way: a Hurwitz denominator D and an even polynomial E(x) >= 0 on x >= 0 (a double root at a
+  chosen x0 > 0 makes a minimum function), then the numerator N that solves Re N(jw) D(-jw) =
+  E(w^2) (a linear system, exact); Foster terms (poles at 0, infinity and +-j w) are added to Y and
+  to 1/Y for poles and zeros on the axis.
+* :func:`exact_relative_error`: a netlist's admittance at its element values (the floats read as
+  exact rationals) by nodal analysis over the Gaussian rationals (sympy ``QQ_I``) at rational
+  frequencies, against the target's exact value there.
+"""
+from __future__ import annotations
+
+import numpy as np
+import sympy as sp
+from sympy.polys.domains import QQ_I
+from sympy.polys.matrices import DomainMatrix
+
+from formulations.model.netlist import Netlist
+
+S = sp.Symbol("s")
+
+
+def _rat(rng, lo=0.3, hi=3.0) -> sp.Rational:
+    """A random rational in [lo, hi] with a small denominator."""
+    return sp.Rational(int(rng.integers(int(lo * 16), int(hi * 16) + 1)), 16)
+
+
+def hurwitz(rng, degree: int) -> sp.Poly:
+    """A random monic Hurwitz polynomial: real roots and damped complex pairs."""
+    p = sp.Poly(1, S, domain="QQ")
+    left = degree
+    while left:
+        if left >= 2 and rng.random() < 0.6:
+            p *= sp.Poly(S**2 + _rat(rng) * S + _rat(rng, 0.5, 8), S, domain="QQ")
+            left -= 2
+        else:
+            p *= sp.Poly(S + _rat(rng), S, domain="QQ")
+            left -= 1
+    return p
+
+
+def gewertz(d: sp.Poly, e: sp.Poly) -> sp.Poly:
+    """The N of degree deg D with Ev[N(s) D(-s)] = E(-s^2) (so Re N/D (jw) = E(w^2) / |D(jw)|^2)."""
+    m = d.degree()
+    cs = sp.symbols(f"n0:{m + 1}")
+    n = sum(c * S**k for k, c in enumerate(cs))
+    prod = sp.expand(n * d.as_expr().subs(S, -S))
+    target = sp.expand(e.as_expr().subs(sp.Symbol("x"), -S**2)) if e.free_symbols else e.as_expr()
+    eqs = [sp.expand(prod).coeff(S, 2 * k) - sp.expand(target).coeff(S, 2 * k) for k in range(m + 1)]
+    sol = sp.solve(eqs, cs, dict=True)[0]
+    return sp.Poly(n.subs(sol), S, domain="QQ")
+
+
+def random_pr(rng, degree: int, minimum: bool = False, extras: tuple = ()) -> tuple[sp.Poly, sp.Poly]:
+    """(num, den) of a positive-real Y of McMillan degree ``degree`` + the extras' degrees.
+
+    ``extras`` holds any of ``"C"`` (Y += c s), ``"L"`` (Y += 1/(l s)), ``"LC"`` (Y += r s/(s^2+w^2)),
+    ``"Zinf"`` (1/Y += l s: a zero of Y at infinity), ``"Z0"`` (1/Y += 1/(c s)), ``"Zaxis"``
+    (1/Y += r s/(s^2+w^2): zeros of Y at +-j w), applied in order.
+    """
+    x = sp.Symbol("x")
+    d = hurwitz(rng, degree)
+    if minimum:
+        x0 = _rat(rng, 0.5, 4)
+        q = sp.Poly(sum(_rat(rng) * x**k for k in range(degree - 1)), x) if degree >= 2 else sp.Poly(1, x)
+        e = sp.Poly((x - x0) ** 2, x) * q
+    else:
+        e = sp.Poly(sum(_rat(rng) * x**k for k in range(degree + 1)), x)
+    y = gewertz(d, e).as_expr() / d.as_expr()
+    for kind in extras:
+        w2 = _rat(rng, 0.5, 6)
+        term = {"C": _rat(rng) * S, "L": 1 / (_rat(rng) * S), "LC": _rat(rng) * S / (S**2 + w2),
+                "Zinf": _rat(rng) * S, "Z0": 1 / (_rat(rng) * S), "Zaxis": _rat(rng) * S / (S**2 + w2)}[kind]
+        y = y + term if kind in ("C", "L", "LC") else 1 / (1 / y + term)
+    num, den = sp.fraction(sp.cancel(sp.together(y)))
+    num, den = sp.Poly(num, S, domain="QQ"), sp.Poly(den, S, domain="QQ")
+    lc = den.LC()
+    return num.quo_ground(lc), den.quo_ground(lc)
+
+
+def _q(x) -> sp.Rational:
+    return sp.Rational(repr(float(x)))
+
+
+def exact_admittance(netlist: str, values: dict, omega) -> sp.Expr:
+    """Y(j omega) of the netlist, exactly (Gaussian rationals), the values read as exact rationals."""
+    net = Netlist.parse(netlist)
+    nodes = ["a", *net.internal_nodes]
+    index = {n: i for i, n in enumerate(nodes)}
+    s = QQ_I(0, sp.Rational(omega))
+    zero = QQ_I(0, 0)
+    m = [[zero] * len(nodes) for _ in nodes]
+    for e in net.elements:
+        v = QQ_I.from_sympy(_q(values[e.name]))
+        y = {"R": 1 / v, "L": 1 / (s * v), "C": s * v}[e.kind]
+        for p, q in ((e.node_p, e.node_n), (e.node_n, e.node_p)):
+            if p in index:
+                m[index[p]][index[p]] += y
+                if q in index:
+                    m[index[p]][index[q]] -= y
+    rhs = DomainMatrix([[QQ_I(1, 0)]] + [[zero]] * (len(nodes) - 1), (len(nodes), 1), QQ_I)
+    z = DomainMatrix(m, (len(nodes), len(nodes)), QQ_I).lu_solve(rhs).to_list()[0][0]
+    return 1 / z
+
+
+def _horner(p: sp.Poly, s):
+    out = QQ_I(0, 0)
+    for c in p.all_coeffs():
+        out = out * s + QQ_I.from_sympy(sp.Rational(c))
+    return out
+
+
+def _abs(z) -> float:
+    return float(sp.sqrt(sp.Rational(z.x) ** 2 + sp.Rational(z.y) ** 2))
+
+
+def exact_relative_error(netlist: str, values: dict, num: sp.Poly, den: sp.Poly, omegas=(sp.Rational(1, 7), 1, 5)):
+    """max over ``omegas`` of |Y_netlist - num/den| / |num/den| at s = j omega, computed exactly."""
+    worst = 0.0
+    for w in omegas:
+        s = QQ_I(0, sp.Rational(w))
+        yt = _horner(num, s) / _horner(den, s)
+        worst = max(worst, _abs(exact_admittance(netlist, values, w) - yt) / _abs(yt))
+    return worst
+
+
+def coefficient_list(p: sp.Poly) -> list:
+    return [sp.Rational(c) for c in p.all_coeffs()]
+
+
+__all__ = ["coefficient_list", "exact_admittance", "exact_relative_error", "gewertz", "hurwitz", "random_pr"]
+
+
+if __name__ == "__main__":  # a quick look at a few
+    g = np.random.default_rng(0)
+    for deg in (1, 2, 3):
+        print(random_pr(g, deg, minimum=deg > 1))
