@@ -33,6 +33,7 @@ from .options import dumps, jsonable
 from .pareto import all_fronts
 from .report import render
 from .store import RunStore
+from .synthesis import bound_circuits
 
 #: the two budgets: bench seeds, front points and the atlas (largest number of reactive elements, starts)
 BENCH_SEEDS = {"quick": 1, "full": 3}
@@ -180,6 +181,12 @@ def section_bound(s: Study) -> dict:
     return _relative({"runs": runs}, s.out)
 
 
+def section_synthesis(s: Study) -> dict:
+    """The bound's circuits (:mod:`studies.synthesis`): every optimum of the bound section, synthesised."""
+    runs = [r for r in (s.results.get("bound") or {}).get("runs", []) if isinstance(r, dict)]
+    return {"runs": [bound_circuits(r) for r in runs]}
+
+
 def section_motor(s: Study) -> dict:
     """The motor study (:mod:`studies.motor`): the quick budget runs its small grid with few starts."""
     d = s.out / "motor"
@@ -197,6 +204,7 @@ SECTIONS = (
     ("analyses", section_analyses),
     ("atlas", section_atlas),
     ("bound", section_bound),
+    ("synthesis", section_synthesis),
     ("motor", section_motor),
 )
 SECTION_NAMES = tuple(name for name, _ in SECTIONS)

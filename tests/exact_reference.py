@@ -60,11 +60,14 @@ def h2_squared(num: sp.Poly, den: sp.Poly) -> sp.Rational:
     return sp.Rational(sol[xs[m - 1]] / den.LC())
 
 
-def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rational(1, 2), with_damping=False):
+def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rational(1, 2), with_damping=False,
+              admittance=None):
     """Exact (BA, SWS, DTL) RMS (floats from exact variances), or None if not stable.
 
     With ``with_damping`` the result also has ``min_damping_ratio``, the smallest
-    -Re(p)/|p| over the exact closed-loop poles p.
+    -Re(p)/|p| over the exact closed-loop poles p. ``admittance=(num, den)`` (sympy Polys in
+    :data:`S`, the network's electrical admittance) takes the place of ``netlist`` and ``values``
+    (ideal motor).
     """
     from formulations.model.vehicle import Vehicle
 
@@ -73,7 +76,9 @@ def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rat
     ms, mus, mur = R(v.sprung_mass_kg), R(v.stator_mass_kg), R(v.rotor_tyre_mass_kg)
     ks, km, kt = R(v.spring_N_per_m), R(v.stator_rotor_stiffness_N_per_m), R(v.tyre_stiffness_N_per_m)
     kk = R(v.thrust_N_per_A) * R(v.emf_V_s_per_m)
-    if netlist is None:
+    if admittance is not None:
+        yn, yd = sp.Poly(kk * admittance[0].as_expr(), S), sp.Poly(admittance[1].as_expr(), S)
+    elif netlist is None:
         yn, yd = sp.Poly(R(damping), S), sp.Poly(1, S)
     else:
         num, den, s, syms = netlist.symbolic_admittance()

@@ -2,11 +2,13 @@
 
 :func:`atlas_candidates` takes the irreducible networks of :func:`formulations.atlas.enumerate_networks`
 (one resistor today; a reducible network is a smaller one in disguise) with as many reactive
-elements as the degree. :func:`biquadratic_candidates` adds, for degree two, every irreducible
-series-parallel network and five-element bridge of four or five elements with two or more
-resistors and two or three reactive elements -- the classes in which the non-regular biquadratics
-of Jiang and Smith (2011) and of Chen, Wang, Li and Chen (2017) have their five-element
-realisations -- named and written as the atlas names and writes its own.
+elements as the degree. :func:`biquadratic_candidates` adds, for a non-regular biquadratic (its real
+part's minimum at a finite frequency for both Y and 1/Y), the irreducible networks of four or five
+elements with two or more resistors where such a function can have a realisation: the five-element
+bridges with two reactive elements (Chen, Wang, Li and Chen 2017) and the series-parallel networks
+and bridges with three -- not the series-parallel ones with two, whose biquadratics are all regular
+(Jiang and Smith 2011; 588 random samples of them here, none non-regular). Named and written as
+the atlas names and writes its own.
 """
 from __future__ import annotations
 
@@ -39,16 +41,18 @@ def atlas_candidates(degree: int) -> tuple[Candidate, ...]:
 
 
 #: (resistors, inductors, capacitors) of the multi-resistor networks tried for a biquadratic
-BIQUADRATIC_COUNTS = ((2, 1, 1), (2, 2, 0), (2, 0, 2), (3, 1, 1), (3, 2, 0), (3, 0, 2),
-                      (2, 2, 1), (2, 1, 2), (2, 3, 0), (2, 0, 3))
+BIQUADRATIC_COUNTS = ((3, 1, 1), (3, 2, 0), (3, 0, 2), (2, 2, 1), (2, 1, 2), (2, 3, 0), (2, 0, 3))
+#: the matcher's effort on them (starts, iterations): there are many, and a match converges fast
+BIQUADRATIC_EFFORT = (8, 80)
 
 
 @lru_cache(maxsize=1)
 def biquadratic_candidates() -> tuple[Candidate, ...]:
-    """Series-parallel networks and bridges of 4-5 elements, >= 2 resistors, 2-3 reactive, irreducible."""
+    """Bridges with 2 reactive elements and 3 resistors; networks of 3 reactive elements and 2 resistors."""
     out = []
     for counts in BIQUADRATIC_COUNTS:
-        trees = [t for t in series_parallel_trees(counts) + bridge_trees(counts) if irreducible(t)]
+        sp_trees = series_parallel_trees(counts) if counts[1] + counts[2] == 3 else ()
+        trees = [t for t in tuple(sp_trees) + bridge_trees(counts) if irreducible(t)]
         out += [Candidate(name(t), netlist_text(t), counts[0], counts[1] + counts[2]) for t in trees]
     return tuple(sorted(out, key=lambda c: (c.n_resistors + c.n_reactive, c.n_reactive, c.name)))
 
@@ -58,4 +62,4 @@ def default_candidates(degree: int) -> tuple[Candidate, ...]:
     return atlas_candidates(degree) + (biquadratic_candidates() if degree == 2 else ())
 
 
-__all__ = ["BIQUADRATIC_COUNTS", "Candidate", "atlas_candidates", "biquadratic_candidates", "default_candidates"]
+__all__ = ["BIQUADRATIC_COUNTS", "BIQUADRATIC_EFFORT", "Candidate", "atlas_candidates", "biquadratic_candidates", "default_candidates"]

@@ -64,7 +64,7 @@ def _target_values(f, omega) -> np.ndarray:
     return np.array([complex(f.at(1j * w)) for w in omega])
 
 
-def match(f, networks, seed: int = 0, starts: int = STARTS) -> list[Match]:
+def match(f, networks, seed: int = 0, starts: int = STARTS, iterations: int = MAX_ITERATIONS) -> list[Match]:
     """Every candidate of ``networks`` that realises the scaled admittance ``f`` (an :class:`Immittance`).
 
     Parameters
@@ -75,6 +75,9 @@ def match(f, networks, seed: int = 0, starts: int = STARTS) -> list[Match]:
         Objects with ``netlist`` (and optionally ``name``) or netlist texts.
     seed : int
         Seed of the starts.
+    starts, iterations : int
+        Starts drawn at once (each drawn again when stuck, every :data:`RESTART_EVERY` iterations) and
+        Levenberg-Marquardt iterations per candidate.
     """
     networks = list(networks)
     if not networks:
@@ -92,7 +95,7 @@ def match(f, networks, seed: int = 0, starts: int = STARTS) -> list[Match]:
         values = np.exp(rng.uniform(-1, 1, len(net.names)))
         if end_behaviour(lambda s: probe.evaluate(values, s)) != want:
             continue
-        m = _fit(net, omega, yt, rng, starts)
+        m = _fit(net, omega, yt, rng, starts, iterations)
         if m is not None:
             out.append(Match(name, text, m[0], m[1]))
     return out
@@ -156,7 +159,7 @@ def _solve(a, b):
         return out
 
 
-def _fit(net: Netlist, omega, yt, rng, starts: int):
+def _fit(net: Netlist, omega, yt, rng, starts: int, iterations: int = MAX_ITERATIONS):
     """Levenberg-Marquardt on every start at once; the first start under :data:`MATCH_RTOL` wins."""
     model, s, scale = NodalModel(net), 1j * omega, np.abs(yt)
     n = len(model.names)
@@ -181,7 +184,7 @@ def _fit(net: Netlist, omega, yt, rng, starts: int):
     r, j = residual(x, True)
     cost = np.sum(r * r, axis=-1)
     polish = None
-    for it in range(MAX_ITERATIONS):
+    for it in range(iterations):
         err = np.max(np.abs(r), axis=-1)
         if it and it % RESTART_EVERY == 0 and polish is None:
             # the starts stuck in a local minimum start again elsewhere: more starts at the cost of one batch

@@ -18,7 +18,7 @@ from formulations.atlas import canonical_name
 from formulations.errors import InputError
 from formulations.model.vehicle import Vehicle
 
-from .candidates import atlas_candidates, biquadratic_candidates
+from .candidates import BIQUADRATIC_EFFORT, atlas_candidates, biquadratic_candidates
 from .construct import alternatives
 from .match import match
 from .network import to_netlist
@@ -81,11 +81,12 @@ def synthesise_all(num, den, kind: str = "admittance", *, networks=None, motor_c
                       built.bott_duffin_steps))
     # the five-element networks are for the biquadratics the preamble alone cannot finish (non-regular)
     non_regular = any(steps for *_, steps in found)
-    groups = [(networks, "network")] if networks is not None else \
-        [(atlas_candidates(t.degree), "atlas")] + \
-        ([(biquadratic_candidates(), "biquadratic")] if t.degree == 2 and non_regular else [])
-    for cands, method in groups:
-        for m in match(f, cands, seed=seed):
+    groups = [(networks, "network", {})] if networks is not None else \
+        [(atlas_candidates(t.degree), "atlas", {})] + \
+        ([(biquadratic_candidates(), "biquadratic", dict(zip(("starts", "iterations"), BIQUADRATIC_EFFORT)))]
+         if t.degree == 2 and non_regular else [])
+    for cands, method, effort in groups:
+        for m in match(f, cands, seed=seed, **effort):
             found.append((m.netlist, {n: t.to_si(n[0], v) for n, v in m.values.items()}, method,
                           m.name or _name(m.netlist), 0))
     kept, refused, seen = [], [], set()

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from formulations.model.mechanical import mechanical_element
 from formulations.operating_point import OperatingPoint
 
 #: k_t k_e of the grid, N/A * V s/m (0.9801 is Table 1's 0.99 * 0.99)
@@ -82,11 +83,9 @@ def practical(name: str, value_si: float, motor_constant: float) -> dict:
     kind = name[0]
     if kind == "c":                                   # the mechanical damper Z0*
         return {"electrical": "-", "mechanical": f"{value_si:.4g} N s/m"}
-    if kind == "L":
-        return {"electrical": f"{value_si * 1e3:.4g} mH", "mechanical": f"{motor_constant / value_si:.4g} N/m"}
-    if kind == "C":
-        return {"electrical": f"{value_si * 1e3:.4g} mF", "mechanical": f"{motor_constant * value_si:.4g} kg"}
-    return {"electrical": f"{value_si:.4g} ohm", "mechanical": f"{motor_constant / value_si:.4g} N s/m"}
+    m = mechanical_element(name, value_si, motor_constant)
+    electrical = {"L": f"{value_si * 1e3:.4g} mH", "C": f"{value_si * 1e3:.4g} mF", "R": f"{value_si:.4g} ohm"}[kind]
+    return {"electrical": electrical, "mechanical": f"{m['value']:.4g} {m['unit']}"}
 
 
 @dataclass(frozen=True)

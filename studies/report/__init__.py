@@ -13,6 +13,7 @@ from .bound import bound_section
 from .conclusions import conclusions
 from .motor import motor_section
 from .sections import bench_section, calibration, generic, misprints, passivity, table2_section
+from .synthesis import synthesis_section
 
 
 INTRO = """# hmdv-bridge study report
@@ -34,7 +35,7 @@ def render(results: dict, full: bool) -> str:
              passivity(results.get("passivity_paper")),
              generic("Pareto fronts of comfort against tyre load", results.get("pareto")),
              analyses_section(results.get("analyses")), atlas_section(results.get("atlas")),
-             bound_section(results.get("bound")),
+             bound_section(results.get("bound")), synthesis_section(results.get("synthesis")),
              motor_section(results.get("motor")), conclusions(results),
              _timings(results)]
     return "\n\n".join(p for p in parts if p) + "\n"

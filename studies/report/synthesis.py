@@ -1,0 +1,55 @@
+"""The bound's circuits section of the report: every optimum of the bound section synthesised, in the loop.
+
+Every number is read from :func:`studies.synthesis.bound_circuits` results (one per speed).
+"""
+from __future__ import annotations
+
+from ..markdown import cell
+from ..motor.records import practical
+
+#: element values are listed for circuits up to this size (larger ones: in the JSON)
+LIST_VALUES_UP_TO = 9
+
+
+def _values(best: dict) -> str:
+    if best["n_elements"] > LIST_VALUES_UP_TO:
+        return f"{best['n_elements']} values in the section's JSON"
+    kk = best["motor_constant"]
+    return "; ".join(f"{n} = {p['electrical']} = {p['mechanical']}"
+                     for n, p in ((n, practical(n, v, kk)) for n, v in best["values"].items()))
+
+
+def synthesis_section(section: dict | None) -> str:
+    """Markdown of ``{"runs": [bound_circuits(...), ...]}``."""
+    if not section or not section.get("runs"):
+        return ""
+    lines = ["# The bound's circuits: every optimum synthesised", "",
+             "Each degree's optimal admittance of the bound section is synthesised (`hmdv synthesise`: the Foster-"
+             "Cauer preamble, atlas and five-element networks matched exactly, Bott-Duffin for the rest; "
+             "transformerless), verified from its netlist at 200 frequencies, and the smallest circuit is put back "
+             "into the loop as a netlist, optimised no further. Buildable: every element inside the run's element "
+             "box. Values in parts units and through the motor (L a spring, C an inerter, R a damper).", ""]
+    for run in section["runs"]:
+        rows = run["rows"]
+        if not rows:
+            continue
+        worst = max((abs(r["J_circuit"] / r["J_bound"] - 1) for r in rows
+                     if r["J_circuit"] is not None and r["J_bound"]), default=None)
+        lines += [f"## {run['speed_m_s']:g} m/s", "",
+                  f"{sum(r['reproduces'] for r in rows)} of {len(rows)} circuits reproduce the bound's J to 1e-6"
+                  + ("" if worst is None else f" (largest relative difference {worst:.1e})")
+                  + f"; synthesis and loop {run['wall_s']:.1f} s.", "",
+                  "| n | J bound | J circuit | found by | elements (R) | best atlas network (elements) | buildable | values |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for r in rows:
+            b, a = r["best"], r["atlas_best"]
+            atlas = "-" if a is None or a["name"] is None else \
+                f"`{a['name']}` ({a['n_elements']}), J {a['J']:.5f}".replace("|", "\\|")
+            lines.append(f"| {r['n']} | {cell(r['J_bound'], '.6f')} | {cell(r['J_circuit'], '.6f')} | {b['method']} | "
+                         f"{b['n_elements']} ({b['n_resistors']}) | {atlas} | {'yes' if r['buildable'] else 'no'} | "
+                         f"{_values(b)} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+__all__ = ["synthesis_section"]
