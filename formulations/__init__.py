@@ -77,7 +77,7 @@ _EXPORTS = {
     "synthesise_all": "formulations.synthesis.pipeline",
     "Realisation": "formulations.synthesis.result",
     "Synthesis": "formulations.synthesis.result",
-    "NotRealisable": "formulations.synthesis.target",
+    "NotRealisable": "formulations.synthesis.check",
 }
 
 __all__ = list(_EXPORTS)
@@ -113,4 +113,4 @@ if TYPE_CHECKING:   # for type checkers and IDEs; at run time the names load laz
     from formulations.evaluation import Recheck, evaluate_at, recheck, suspension
     from formulations.synthesis.pipeline import synthesise, synthesise_all
     from formulations.synthesis.result import Realisation, Synthesis
-    from formulations.synthesis.target import NotRealisable
+    from formulations.synthesis.check import NotRealisable

@@ -21,7 +21,7 @@ from formulations.synthesis import NotRealisable, synthesise, synthesise_all, ta
 from formulations.synthesis.bott_duffin import split
 from formulations.synthesis.immittance import working_precision
 from formulations.synthesis.preamble import axis_poles_removed
-from formulations.synthesis.target import MAX_DEGREE
+from formulations.synthesis.check import MAX_DEGREE
 from formulations.synthesis.verify import VERIFY_RTOL, nodal_relative_error
 from pr_functions import exact_relative_error, random_pr
 
@@ -152,12 +152,13 @@ def test_round_trip_sample(name):
     _round_trip(net, np.random.default_rng(len(name)))
 
 
+EVERY = [n for n in enumerate_networks(4) if n.irreducible and n.n_L + n.n_C >= 1]
+
+
 @pytest.mark.slow
-def test_round_trip_every_atlas_network():
-    rng = np.random.default_rng(2026)
-    for net in enumerate_networks(4):
-        if net.irreducible and net.n_L + net.n_C >= 1:
-            _round_trip(net, rng)
+@pytest.mark.parametrize("index", range(len(EVERY)), ids=[n.name for n in EVERY])
+def test_round_trip_every_atlas_network(index):
+    _round_trip(EVERY[index], np.random.default_rng(2026 + index))
 
 
 def test_round_trip_at_the_paper_box_extremes():
@@ -182,7 +183,7 @@ def test_not_positive_real_names_the_reason_and_the_frequency():
 @pytest.mark.parametrize("num, den, words", [
     ([1] + [1] * (MAX_DEGREE + 1), [1] + [2] * (MAX_DEGREE + 1), "above the largest"),
     ([1, 0, 0], [1], "differ by more than one"),
-    ([1, 1e-6], [1, 1e6], "spread over"),
+    ([1, 1e-11], [1, 1e11], "spread over"),
 ])
 def test_refusals(num, den, words):
     with pytest.raises(NotRealisable, match=words):

@@ -2,7 +2,7 @@
 
 Modules, one concept each:
 
-* :mod:`.target`      the check (positive real, degree, cancellation, spread) and the scaling
+* :mod:`.check`      the check (positive real, degree, cancellation, spread) and the scaling
 * :mod:`.immittance`  the function in working precision, its Foster terms and real-part minimum
 * :mod:`.network`     series-parallel networks with values, merging, netlists
 * :mod:`.preamble`    the Foster-Cauer preamble
@@ -22,6 +22,6 @@ Examples
 """
 from .pipeline import synthesise, synthesise_all
 from .result import Realisation, Synthesis
-from .target import NotRealisable, Target, target
+from .check import NotRealisable, Target, target
 
 __all__ = ["NotRealisable", "Realisation", "Synthesis", "Target", "synthesise", "synthesise_all", "target"]

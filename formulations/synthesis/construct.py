@@ -7,7 +7,7 @@ as a resistor -- in one kind or the other, both are tried -- and the minimum fun
 to :mod:`.bott_duffin`, whose two sub-functions are constructed in turn (their degrees drop by
 two). Among the alternatives (the kind the resistor is taken in, the Richards point k) the
 smallest network wins: fewest elements, then fewest resistors. Element values are in the scaled
-units of :mod:`.target`.
+units of :mod:`.check`.
 """
 from __future__ import annotations
 

@@ -2,7 +2,7 @@
 
 Synthesis divides out poles and zeros whose positions are irrational (a pole at j w, the root k of
 the Bott-Duffin equation), so it cannot stay in rationals; it works in :data:`DPS`-digit mpmath
-floats on a frequency- and impedance-scaled function (:mod:`.target`), where every coefficient is
+floats on a frequency- and impedance-scaled function (:mod:`.check`), where every coefficient is
 of order one. A division that the theory makes exact (a factor s^2 + w^2 that a Foster step or
 the Bott-Duffin construction creates) drops a remainder of the order of the working precision;
 :data:`ZERO` is what counts as zero relative to the polynomial's size. Every function must be
@@ -26,10 +26,11 @@ DUAL = {"Z": "Y", "Y": "Z"}
 
 
 def working_precision(func):
-    """Run ``func`` at :data:`DPS` digits (mpmath's precision is a global context)."""
+    """Run ``func`` at :data:`DPS` digits, or more where the caller works at more (mpmath's precision is a
+    global context; :func:`.pipeline.synthesise_all` raises it for a function that loses 60 digits)."""
     @wraps(func)
     def wrapper(*args, **kwargs):
-        with mpmath.workdps(DPS):
+        with mpmath.workdps(max(DPS, mpmath.mp.dps)):
             return func(*args, **kwargs)
     return wrapper
 
@@ -42,7 +43,7 @@ class SynthesisError(ArithmeticError):
 def trim(p) -> list:
     """``p`` without leading zeros, exact or rounding (:data:`ZERO` relative; the zero polynomial is ``[0]``).
 
-    A scaled function's roots lie within a few decades of one (:data:`.target.MAX_SPREAD_DECADES`),
+    A scaled function's roots lie within a few decades of one (:data:`.check.MAX_SPREAD_DECADES`),
     so a leading coefficient that small is a cancellation, not a root near infinity.
     """
     p = list(p)
@@ -122,8 +123,21 @@ def even_in_x(p) -> list:
 
 
 def roots(p) -> list:
+    """All roots, each polished by Newton steps at extra precision (a root of a cluster converges slowly)."""
     p = trim(p)
-    return mp_roots(p) if len(p) > 1 else []
+    if len(p) < 2:
+        return []
+    out = []
+    dp = derivative(p)
+    with mpmath.extradps(20):
+        for z in mp_roots(p):
+            for _ in range(3):
+                d = value(dp, z)
+                if d == 0:
+                    break
+                z = z - value(p, z) / d
+            out.append(z)
+    return [+z for z in out]
 
 
 def _cleaned(p, reference) -> list:
@@ -136,7 +150,7 @@ def _cleaned(p, reference) -> list:
 class Immittance:
     """F(s) = num/den, the impedance (``kind="Z"``) or the admittance (``"Y"``) of the network to build.
 
-    Coefficients are mpf, highest power first, in the scaled variable of :mod:`.target`.
+    Coefficients are mpf, highest power first, in the scaled variable of :mod:`.check`.
     """
 
     num: tuple
@@ -183,7 +197,10 @@ class Immittance:
                 factor = [mpmath.mpf(1), -2 * p.real, abs(p) ** 2]
             else:
                 continue
-            num, den = divide(num, factor, "common factor"), divide(den, factor, "common factor")
+            try:
+                num, den = divide(num, factor, "common factor"), divide(den, factor, "common factor")
+            except SynthesisError:
+                continue        # two roots that are close, not equal: nothing to cancel
         return Immittance.of(num, den, self.kind)
 
     def dual(self) -> "Immittance":
@@ -226,9 +243,14 @@ class Immittance:
         """``[(w, r)]``: the poles at +-j w (w > 0) with F ~ r s / (s^2 + w^2) there (r = 2 x residue)."""
         out = []
         for z in roots(self.den):
-            if z.imag > 0 and abs(z.real) <= ZERO ** 0.5 * abs(z):
+            # a pole the theory puts on the axis is computed there to the working precision; a lightly
+            # damped one (Re/|p| ~ 1e-14 with element values far apart) is not on the axis
+            if z.imag > 0 and abs(z.real) <= ZERO * abs(z):
                 w = z.imag
-                d1 = divide(self.den, [1, 0, w * w], "axis pole")
+                try:
+                    d1 = divide(self.den, [1, 0, w * w], "axis pole")
+                except SynthesisError:
+                    continue    # Re p is tiny but D is not divisible by s^2 + w^2: a pole off the axis
                 r = value(self.num, 1j * w) / (1j * w * value(d1, 1j * w))
                 if abs(r.imag) > ZERO ** 0.5 * abs(r):
                     raise SynthesisError("a pole on the imaginary axis with a residue that is not real")
@@ -268,11 +290,12 @@ class Immittance:
                 x = x.real
                 cands.append((value(e, x) / value(q, x), mpmath.sqrt(x)))
         m, w = min(cands, key=lambda c: c[0])
-        # an end point that ties with an interior minimum is the regular case
+        # an end point that ties with an interior minimum (a constant real part) is the regular case; the tie
+        # is to the working precision of the real part itself, which may be tiny against |F|
+        tie = ZERO * max(abs(c[0]) for c in cands)
         for c in cands:
-            if c[1] is None or c[1] == 0:
-                if c[0] <= m + ZERO ** 0.5 * (abs(m) + norm(self.num) / norm(self.den)):
-                    return c
+            if (c[1] is None or c[1] == 0) and c[0] <= m + tie:
+                return c
         return m, w
 
 

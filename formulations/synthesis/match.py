@@ -15,11 +15,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import mpmath
 import numpy as np
 
 from formulations.model.netlist import Netlist
 
-from .immittance import working_precision
+from .immittance import roots, working_precision
 
 #: a fit is a match when its largest relative error on the fit frequencies is below this
 MATCH_RTOL = 1e-10
@@ -29,6 +30,10 @@ STARTS = 16
 MAX_ITERATIONS = 160
 #: every this many iterations the starts that are stuck (no match in sight) are drawn again
 RESTART_EVERY = 40
+#: a start this close (double precision) goes to the accurate polish, which must reach :data:`MATCH_RTOL`
+SCREEN_RTOL = 1e-7
+#: Gauss-Newton steps of the accurate polish
+ACCURATE_STEPS = 6
 #: iterations spent polishing once a start is under :data:`MATCH_RTOL`
 POLISH = 6
 #: log-values are kept within +-LOG_LIMIT (scaled values e^-30 .. e^30)
@@ -54,14 +59,47 @@ def end_behaviour(evaluate) -> tuple[int, int]:
 
 
 def fit_frequencies(degree: int, lo: float = 0.0517, hi: float = 19.3) -> np.ndarray:
-    """Log-spaced scaled frequencies, three per free coefficient of a degree-``degree`` function (the ends are
-    off round numbers, where a scaled pole or zero on the axis may sit)."""
-    return np.logspace(math.log10(lo), math.log10(hi), max(12, 3 * (2 * degree + 1)))
+    """Log-spaced scaled frequencies over [lo, hi]: three per free coefficient of a degree-``degree`` function,
+    and at least three per decade (the ends are off round numbers, where a scaled pole or zero on the axis
+    may sit)."""
+    decades = math.log10(hi / lo)
+    return np.logspace(math.log10(lo), math.log10(hi), max(12, 3 * (2 * degree + 1), int(3 * decades) + 1))
 
 
 @working_precision
-def _target_values(f, omega) -> np.ndarray:
-    return np.array([complex(f.at(1j * w)) for w in omega])
+def _extent(f) -> tuple[float, float, list]:
+    """Fit band (a decade beyond the target's pole and zero magnitudes, at least the default band) and the
+    frequencies ``[(w, |F(jw)|)]`` the starts are drawn around: 1 and the pole and zero magnitudes."""
+    mags = sorted({float(abs(r)) for p in (f.num, f.den) for r in roots(p) if abs(r) > 0})
+    if not mags:
+        return 0.0517, 19.3, [(1.0, 1.0)]
+    lo, hi = min(0.0517, mags[0] / 10.3), max(19.3, mags[-1] * 10.3)
+    at = [1.0] + [w * 1.07 for w in mags]           # beside a pole or zero, not on it
+    return lo, hi, [(w, float(abs(f.at(1j * w)))) for w in at]
+
+
+def _starts(kinds, rng, scales):
+    """Seeded starts (log-values): each element's admittance of the order of |F| at one of the target's
+    characteristic frequencies w (R = 1/|F|, L = 1/(w |F|), C = |F|/w), times e^N(0, 1); with no
+    target information, uniform in +-:data:`START_SPREAD`."""
+    if scales is None:
+        return lambda k: rng.uniform(-START_SPREAD, START_SPREAD, (k, len(kinds)))
+    w = np.log([s[0] for s in scales])
+    g = np.log([max(s[1], 1e-300) for s in scales])
+    sign = {"R": (0.0, -1.0), "L": (-1.0, -1.0), "C": (-1.0, 1.0)}      # ln v = a ln w + b ln |F|
+    a = np.array([sign[k][0] for k in kinds])
+    b = np.array([sign[k][1] for k in kinds])
+
+    def draw(k):
+        pick = rng.integers(len(scales), size=(k, len(kinds)))
+        return np.clip(a * w[pick] + b * g[pick] + rng.normal(0.0, 1.0, (k, len(kinds))), -LOG_LIMIT, LOG_LIMIT)
+    return draw
+
+
+@working_precision
+def _target_values(f, omega) -> list:
+    """F(j w) in working precision (the accurate polish compares with these)."""
+    return [f.at(1j * mpmath.mpf(float(w))) for w in omega]
 
 
 def match(f, networks, seed: int = 0, starts: int = STARTS, iterations: int = MAX_ITERATIONS) -> list[Match]:
@@ -82,7 +120,8 @@ def match(f, networks, seed: int = 0, starts: int = STARTS, iterations: int = MA
     networks = list(networks)
     if not networks:
         return []
-    omega = fit_frequencies(f.degree)
+    lo, hi, scales = _extent(f)
+    omega = fit_frequencies(f.degree, lo, hi)
     yt = _target_values(f, omega)
     want = end_behaviour(lambda s: np.array([complex(f.at(complex(x))) for x in s]))
     rng = np.random.default_rng(seed)
@@ -95,7 +134,7 @@ def match(f, networks, seed: int = 0, starts: int = STARTS, iterations: int = MA
         values = np.exp(rng.uniform(-1, 1, len(net.names)))
         if end_behaviour(lambda s: probe.evaluate(values, s)) != want:
             continue
-        m = _fit(net, omega, yt, rng, starts, iterations)
+        m = _fit(net, omega, yt, rng, starts, iterations, scales)
         if m is not None:
             out.append(Match(name, text, m[0], m[1]))
     return out
@@ -159,8 +198,10 @@ def _solve(a, b):
         return out
 
 
-def _fit(net: Netlist, omega, yt, rng, starts: int, iterations: int = MAX_ITERATIONS):
+def _fit(net: Netlist, omega, yt, rng, starts: int, iterations: int = MAX_ITERATIONS, scales=None):
     """Levenberg-Marquardt on every start at once; the first start under :data:`MATCH_RTOL` wins."""
+    exact_yt = yt
+    yt = np.array([complex(v) for v in exact_yt])
     model, s, scale = NodalModel(net), 1j * omega, np.abs(yt)
     n = len(model.names)
 
@@ -179,7 +220,8 @@ def _fit(net: Netlist, omega, yt, rng, starts: int, iterations: int = MAX_ITERAT
         j[bad] = 0.0
         return r, j
 
-    x = rng.uniform(-START_SPREAD, START_SPREAD, (starts, n))
+    draw = _starts(model.kinds, rng, scales)
+    x = draw(starts)
     lam = np.full(starts, 1e-2)
     r, j = residual(x, True)
     cost = np.sum(r * r, axis=-1)
@@ -189,17 +231,25 @@ def _fit(net: Netlist, omega, yt, rng, starts: int, iterations: int = MAX_ITERAT
         if it and it % RESTART_EVERY == 0 and polish is None:
             # the starts stuck in a local minimum start again elsewhere: more starts at the cost of one batch
             stuck = err > 1e-6
-            x[stuck] = rng.uniform(-START_SPREAD, START_SPREAD, (int(stuck.sum()), n))
+            x[stuck] = draw(int(stuck.sum()))
             lam[stuck] = 1e-2
             r_s, j_s = residual(x[stuck], True)
             r[stuck], j[stuck] = r_s, j_s
             cost[stuck] = np.sum(r_s * r_s, axis=-1)
             err = np.max(np.abs(r), axis=-1)
-        if np.min(err) < MATCH_RTOL:
+        if np.min(err) < SCREEN_RTOL:
             polish = POLISH if polish is None else polish - 1
             if polish == 0 or np.min(err) < 1e-14:
                 k = int(np.argmin(err))
-                return dict(zip(model.names, np.exp(x[k]))), float(err[k])
+                found = _polished(net, model, x[k], omega, exact_yt)
+                if found is not None:
+                    return found
+                x[k] = draw(1)[0]                 # a near miss, not a match: that start goes on elsewhere
+                lam[k] = 1e-2
+                r_k, j_k = residual(x[k:k + 1], True)
+                r[k], j[k], cost[k] = r_k[0], j_k[0], float(np.sum(r_k * r_k))
+                polish = None
+                continue
         jtj = np.swapaxes(j, -1, -2) @ j
         g = np.einsum("kmp,km->kp", j, r)
         damped = jtj + lam[:, None, None] * (np.eye(n) * np.maximum(np.diagonal(jtj, axis1=-2, axis2=-1), 1e-12)[:, None, :])
@@ -214,9 +264,46 @@ def _fit(net: Netlist, omega, yt, rng, starts: int, iterations: int = MAX_ITERAT
         j = np.where(better[:, None, None], j_new, j)
         cost = np.where(better, cost_new, cost)
         lam = np.clip(np.where(better, lam / 3, lam * 4), 1e-12, 1e12)
-    err = np.max(np.abs(r), axis=-1)
-    k = int(np.argmin(err))
-    return (dict(zip(model.names, np.exp(x[k]))), float(err[k])) if err[k] < MATCH_RTOL else None
+    return None
+
+
+def _accurate_errors(net: Netlist, x, omega, exact_yt) -> list:
+    """Relative errors of Y at the log-values ``x``, by the netlist's own nodal stamps in 30-digit arithmetic
+    (double precision resolves no better than ~1e-9 where the values spread over many decades)."""
+    law = {"R": lambda v, s: 1 / v, "L": lambda v, s: 1 / (s * v), "C": lambda v, s: s * v}
+    n = 1 + len(net.internal_nodes)
+    with mpmath.workdps(30):
+        values = {name: mpmath.exp(mpmath.mpf(float(xi))) for name, xi in zip(net.names, x)}
+        out = []
+        for w, yt in zip(omega, exact_yt):
+            s = mpmath.mpc(0, float(w))
+            m = net.stamp(mpmath.zeros(n, n), lambda e: law[e.kind](values[e.name], s))
+            rhs = mpmath.matrix(n, 1)
+            rhs[0] = 1
+            y = 1 / mpmath.lu_solve(m, rhs)[0]
+            out.append((y - yt) / abs(yt))
+    return out
+
+
+def _polished(net: Netlist, model: "NodalModel", x, omega, exact_yt):
+    """Gauss-Newton from ``x`` on the accurate residual (the double-precision Jacobian for the direction);
+    ``(values, error)`` if it reaches :data:`MATCH_RTOL`, else None."""
+    x = np.array(x, dtype=float)
+    s, scale = 1j * omega, np.array([float(abs(v)) for v in exact_yt])
+    for _ in range(ACCURATE_STEPS):
+        errors = _accurate_errors(net, x, omega, exact_yt)
+        worst = float(max(abs(e) for e in errors))
+        if worst < MATCH_RTOL:
+            return dict(zip(model.names, np.exp(x))), worst
+        r = np.array([float(e.real) for e in errors] + [float(e.imag) for e in errors])
+        with np.errstate(all="ignore"):
+            _, g = model.evaluate(np.exp(x), s, gradient=True)
+        g = g / scale[:, None]
+        jac = np.concatenate([g.real, g.imag])
+        if not np.all(np.isfinite(jac)):
+            return None
+        x = x - np.linalg.lstsq(jac, r, rcond=None)[0]
+    return None
 
 
 __all__ = ["MATCH_RTOL", "Match", "NodalModel", "STARTS", "end_behaviour", "fit_frequencies", "match"]

@@ -23,7 +23,7 @@ from formulations.atlas.tree import Node, leaves
 
 @dataclass(frozen=True)
 class Part:
-    """One element: ``kind`` R, L or C and its value (ohm, H, F in the scaled units of :mod:`.target`)."""
+    """One element: ``kind`` R, L or C and its value (ohm, H, F in the scaled units of :mod:`.check`)."""
 
     kind: str
     value: object

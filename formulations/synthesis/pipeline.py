@@ -1,6 +1,6 @@
 """Synthesis in order: check, construct, match, verify, rank.
 
-1. :func:`.target.target` checks the function (positive real, degree, scaling) and scales it.
+1. :func:`.check.target` checks the function (positive real, degree, scaling) and scales it.
 2. :func:`.construct.alternatives`: the Foster-Cauer preamble and, for what it leaves, Bott-Duffin --
    always a transformerless network.
 3. :func:`.match.match` over the candidates (:func:`.candidates.default_candidates`: the atlas's
@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import time
 
+import mpmath
+
 from formulations.atlas import canonical_name
 from formulations.errors import InputError
 from formulations.model.vehicle import Vehicle
@@ -21,11 +23,14 @@ from formulations.model.vehicle import Vehicle
 from .candidates import BIQUADRATIC_EFFORT, atlas_candidates, biquadratic_candidates
 from .construct import alternatives
 from .match import match
-from .network import to_netlist
+from .network import parts, to_netlist
 from .result import Realisation, Synthesis
-from .target import Target, target
+from .check import NotRealisable, Target, target
+from .immittance import SynthesisError
 from .verify import VERIFY_RTOL, max_relative_error
 
+#: working precisions (decimal digits) the construction is tried at, in turn
+PRECISIONS = (60, 120, 240)
 TRANSFORMERS_REFUSED = ("--allow-transformers: transformer (Brune, Darlington) synthesis is not implemented; "
                         "every realisation here is transformerless (Bott-Duffin)")
 
@@ -72,9 +77,9 @@ def synthesise_all(num, den, kind: str = "admittance", *, networks=None, motor_c
     t0 = time.perf_counter()
     kk = Vehicle().motor_constant if motor_constant is None else float(motor_constant)
     t = target(num, den, kind)
-    f = t.scaled()
+    f, built_all = _construct(t)
     found = []
-    for built in alternatives(f):
+    for built in built_all:
         _, text, values = to_netlist(built.network)
         values = {n: t.to_si(n[0], v) for n, v in values.items()}
         found.append((text, values, "bott-duffin" if built.bott_duffin_steps else "preamble", _name(text),
@@ -106,6 +111,28 @@ def synthesise_all(num, den, kind: str = "admittance", *, networks=None, motor_c
                          "; ".join(f"{r['method']}: {r['why']}" for r in refused) + ")")
     kept.sort(key=lambda r: r.rank_key)
     return Synthesis(t, tuple(kept), tuple(refused), time.perf_counter() - t0)
+
+
+def _construct(t: Target):
+    """The construction's networks, at :data:`PRECISIONS` digits in turn until one gives positive values.
+
+    A function whose real part is tiny against its modulus somewhere (a nearly lossless network) loses
+    that many digits at each constant it gives away; more digits make the same steps exact again.
+    """
+    why = ""
+    for dps in PRECISIONS:
+        with mpmath.workdps(dps):
+            f = t.scaled()
+            try:
+                built = [b for b in alternatives(f) if all(p.value > 0 for p in parts(b.network))]
+            except SynthesisError as exc:
+                why = str(exc)
+                continue
+        if built:
+            return f, built
+        why = "an element value that is not positive"
+    raise NotRealisable(f"the construction lost the working precision at {PRECISIONS[-1]} digits ({why}); "
+                        f"poles and zeros spread over {t.spread_decades:.1f} decades")
 
 
 def _name(netlist: str) -> str | None:

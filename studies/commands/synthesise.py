@@ -15,7 +15,7 @@ from formulations.paper.presets import resolve
 from formulations.passivity import Admittance
 from formulations.synthesis import synthesise_all
 from formulations.synthesis.pipeline import TRANSFORMERS_REFUSED
-from formulations.synthesis.target import KINDS, MAX_DEGREE
+from formulations.synthesis.check import KINDS, MAX_DEGREE
 from formulations.synthesis.verify import VERIFY_RTOL
 from studies.commands.passivity import parse_coeffs
 from studies.options import UsageError, add_network_args, emit, int_at_least, positive_float, values_from

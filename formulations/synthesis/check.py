@@ -43,7 +43,7 @@ CANCEL_RTOL = 1e-8
 #: ... cancelled only if that changes Y by at most this much (relative) on the verification grid
 CANCEL_EFFECT = 1e-10
 #: finite nonzero poles and zeros spread over more decades than this are refused
-MAX_SPREAD_DECADES = 10.0
+MAX_SPREAD_DECADES = 20.0
 #: the verification grid: points, and decades beyond the extreme poles and zeros
 GRID_POINTS = 200
 GRID_MARGIN_DECADES = 2.0
@@ -189,7 +189,7 @@ def target(num, den, kind: str = "admittance") -> Target:
     >>> target([1, -1], [1, 2])
     Traceback (most recent call last):
     ...
-    formulations.synthesis.target.NotRealisable: not positive real: Re Y(jw) < 0 for some w (the even polynomial E(x) is negative somewhere on x > 0); the worst violation is min Re Y = -0.5 S at w = 0 rad/s
+    formulations.synthesis.check.NotRealisable: not positive real: Re Y(jw) < 0 for some w (the even polynomial E(x) is negative somewhere on x > 0); the worst violation is min Re Y = -0.5 S at w = 0 rad/s
     """
     if kind not in KINDS:
         raise InputError(f"unknown kind {kind!r}; known: {', '.join(KINDS)}")
@@ -198,11 +198,21 @@ def target(num, den, kind: str = "admittance") -> Target:
     if abs(dn - dd) > 1:
         raise NotRealisable(f"numerator degree {dn} and denominator degree {dd} differ by more than one: "
                             "a pole or zero of order > 1 at infinity or zero is not positive real")
-    y, cancelled = _nearly_common_factors_cancelled(y)
+    alg = algebraic.test(y)
+    if alg.ok:
+        # a nearly common factor is cancelled only if what is left is still exactly positive real
+        reduced, cancelled = _nearly_common_factors_cancelled(y)
+        if cancelled:
+            alg_reduced = algebraic.test(reduced)
+            if alg_reduced.ok:
+                y, alg = reduced, alg_reduced
+            else:
+                cancelled = []
+    else:
+        cancelled = []
     degree = max(y.num.degree(), y.den.degree())
     if degree > MAX_DEGREE:
         raise NotRealisable(f"McMillan degree {degree} is above the largest synthesised, {MAX_DEGREE}")
-    alg = algebraic.test(y)
     if not alg.ok:
         worst = ("" if alg.min_even_poly is None or alg.min_even_poly >= 0 else
                  f"; the worst violation is min Re Y = {alg.min_even_poly:.4g} S at "
