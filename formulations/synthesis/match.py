@@ -290,20 +290,23 @@ def _polished(net: Netlist, model: "NodalModel", x, omega, exact_yt):
     ``(values, error)`` if it reaches :data:`MATCH_RTOL`, else None."""
     x = np.array(x, dtype=float)
     s, scale = 1j * omega, np.array([float(abs(v)) for v in exact_yt])
+    best = None
     for _ in range(ACCURATE_STEPS):
         errors = _accurate_errors(net, x, omega, exact_yt)
         worst = float(max(abs(e) for e in errors))
-        if worst < MATCH_RTOL:
-            return dict(zip(model.names, np.exp(x))), worst
+        if best is None or worst < best[1]:
+            best = (dict(zip(model.names, np.exp(x))), worst)
+        if worst < 1e-14:
+            break
         r = np.array([float(e.real) for e in errors] + [float(e.imag) for e in errors])
         with np.errstate(all="ignore"):
             _, g = model.evaluate(np.exp(x), s, gradient=True)
         g = g / scale[:, None]
         jac = np.concatenate([g.real, g.imag])
         if not np.all(np.isfinite(jac)):
-            return None
+            break
         x = x - np.linalg.lstsq(jac, r, rcond=None)[0]
-    return None
+    return best if best is not None and best[1] < MATCH_RTOL else None
 
 
 __all__ = ["MATCH_RTOL", "Match", "NodalModel", "STARTS", "end_behaviour", "fit_frequencies", "match"]
