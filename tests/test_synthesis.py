@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from formulations.atlas import enumerate_networks
+from formulations.atlas import canonical_name, enumerate_networks
 from formulations.errors import InputError
 from formulations.model.netlist import Netlist
 from formulations.passivity.rational import Admittance
@@ -71,7 +71,7 @@ def test_regular_biquadratic_by_the_preamble():
     preamble gives the Jiang-Smith series-parallel form: Y(0) = 1 is a 1-ohm resistor in parallel and
     Y - 1 = 2s/(s^2 + s + 1), whose impedance s/2 + 1/2 + 1/(2s) is L 1/2 + R 1/2 + C 2 in series."""
     r = synthesise([1, 3, 1], [1, 1, 1], networks=())
-    assert r.method == "preamble" and r.name == "R1 | (R2 + L1 + C1)"
+    assert r.method == "preamble" and canonical_name(r.netlist) == "R1 | (R2 + L1 + C1)"
     assert sorted(round(v, 12) for v in r.values.values()) == [0.5, 0.5, 1.0, 2.0]
     assert _exact(r, sp.Poly([1, 3, 1], S), sp.Poly([1, 1, 1], S)) < 1e-14
 
@@ -209,7 +209,8 @@ def test_common_factors_are_cancelled_exactly_and_within_tolerance():
 def test_impedance_kind_is_the_reciprocal():
     a = synthesise([2, 1], [1, 3], networks=())           # Y = (2s + 1)/(s + 3)
     b = synthesise([1, 3], [2, 1], kind="impedance", networks=())
-    assert a.name == b.name and sorted(a.values.values()) == pytest.approx(sorted(b.values.values()))
+    assert canonical_name(a.netlist) == canonical_name(b.netlist)
+    assert sorted(a.values.values()) == pytest.approx(sorted(b.values.values()))
 
 
 def test_transformers_are_refused_in_one_line():

@@ -11,6 +11,7 @@ import pytest
 import sympy as sp
 
 from exact_reference import exact_rms
+from formulations.atlas import canonical_name
 from formulations.h2.lyapunov import evaluate
 from formulations.model.quartercar import QuarterCar
 from formulations.model.road import Road
@@ -44,8 +45,13 @@ def test_impedance_and_a_network_round_trip(capsys):
     assert d["target"] == {"num": [1.0, 1.0, 1.0], "den": [1.0, 1.0, 4.0]} and d["kind"] == "impedance"
     assert d["realisations"][0]["n_elements"] <= 8
     assert main(["synthesise", "--netlist", "a-b:R a-c:L1 c-b:C1", "--values", "R=2,L1=0.5,C1=0.1"]) == 0
-    out = capsys.readouterr().out
-    assert "given network: a-b:R a-c:L1 c-b:C1 (3 elements)" in out and "R | (L1 + C1)" in out
+    assert "given network: a-b:R a-c:L1 c-b:C1 (3 elements)" in capsys.readouterr().out
+    assert main(["synthesise", "--netlist", "a-b:R a-c:L1 c-b:C1", "--values", "R=2,L1=0.5,C1=0.1", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    best = d["realisations"][0]
+    assert canonical_name(best["netlist"]) == "R | (L1 + C1)"
+    assert sorted(best["values"].values()) == pytest.approx([0.1, 0.5, 2.0])
+    assert d["given_network"]["n_elements"] == 3
 
 
 @pytest.mark.parametrize("argv, words", [

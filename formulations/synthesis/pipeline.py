@@ -80,9 +80,10 @@ def synthesise_all(num, den, kind: str = "admittance", *, networks=None, motor_c
     f, built_all = _construct(t)
     found = []
     for built in built_all:
-        _, text, values = to_netlist(built.network)
+        # the name is the tree's own (its labels are the netlist's); the canonical one only tells duplicates
+        title, text, values = to_netlist(built.network)
         values = {n: t.to_si(n[0], v) for n, v in values.items()}
-        found.append((text, values, "bott-duffin" if built.bott_duffin_steps else "preamble", _name(text),
+        found.append((text, values, "bott-duffin" if built.bott_duffin_steps else "preamble", title,
                       built.bott_duffin_steps))
     # the five-element networks are for the biquadratics the preamble alone cannot finish (non-regular)
     non_regular = any(steps for *_, steps in found)
@@ -96,7 +97,7 @@ def synthesise_all(num, den, kind: str = "admittance", *, networks=None, motor_c
                           m.name or _name(m.netlist), 0))
     kept, refused, seen = [], [], set()
     for text, values, method, title, steps in found:
-        key = (title, tuple(sorted(f"{v:.9e}" for v in values.values())))
+        key = (_name(text), tuple(sorted(f"{v:.9e}" for v in values.values())))
         if key in seen:
             continue
         seen.add(key)
