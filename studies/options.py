@@ -216,6 +216,17 @@ def dumps(payload, indent: int | None = 2) -> str:
     return json.dumps(jsonable(payload), indent=indent, allow_nan=False)
 
 
+def read_json(path):
+    """The JSON in ``path``; a missing file or bad JSON is a one-line :class:`UsageError`."""
+    try:
+        with open(path) as fh:
+            return json.load(fh)
+    except OSError as exc:
+        raise UsageError(f"cannot read {path}: {exc.strerror}") from None
+    except json.JSONDecodeError as exc:
+        raise UsageError(f"{path} is not JSON: {exc.msg} (line {exc.lineno})") from None
+
+
 def write_json(path, payload) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -3,12 +3,17 @@
 For every candidate (anything with a ``netlist``, e.g. :class:`~formulations.atlas.AtlasNetwork`,
 or netlist text) whose behaviour at s -> 0 and s -> inf is the target's (a pole, a zero or a
 finite nonzero value at each end, read from the network at random values), the element values
-are solved for by Levenberg-Marquardt from several seeded starts, in the logarithms of the scaled
-values (so they stay positive) on the relative error of Y(jw) at :func:`fit_frequencies` -- more
-equations (2 per frequency) than the 2n + 1 free coefficients of a degree-n function, so a
-solution is a match of the whole function, not of a few samples. A candidate is kept only if the
-fitted network reproduces the target to :data:`MATCH_RTOL` there; :mod:`.verify` then checks it
-on the 200-point grid. Networks with several resistors plug in unchanged (any iterable).
+are solved for by Levenberg-Marquardt in the logarithms of the scaled values (so they stay
+positive), on the relative error of Y(jw) at :func:`fit_frequencies` over the target's band --
+more equations (2 per frequency) than the 2n + 1 free coefficients of a degree-n function, so a
+solution is a match of the whole function, not of a few samples. The starts (seeded) give each
+element an admittance of the order of the target's at one of its pole and zero frequencies; all
+run at once, and those stuck in a local minimum are drawn again every :data:`RESTART_EVERY`
+iterations. Double precision resolves the fit to about 1e-9 where the values spread over many
+decades, so a start within :data:`SCREEN_RTOL` is polished by Gauss-Newton on the residual in
+30-digit arithmetic (the netlist's own nodal stamps) and kept only if it reaches
+:data:`MATCH_RTOL`; :mod:`.verify` then checks the realisation on the 200-point grid. Networks with
+several resistors plug in unchanged (any iterable).
 """
 from __future__ import annotations
 

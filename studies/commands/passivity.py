@@ -5,14 +5,13 @@ algebraic test and a dense frequency sweep; see :mod:`formulations.passivity`.
 """
 from __future__ import annotations
 
-import json
 import time
 
 from formulations.errors import InputError
 from formulations.paper.presets import resolve
 from formulations.passivity import Verdict, check_coefficients, check_netlist, paper_report
 from formulations.passivity.polynomials import exact
-from studies.options import UsageError, add_network_args, emit, int_at_least, values_from
+from studies.options import UsageError, add_network_args, emit, int_at_least, read_json, values_from
 
 
 def register(sub):
@@ -63,13 +62,7 @@ def parse_coeffs(spec: str) -> tuple[list[str], list[str]]:
 
 
 def _read_result(path: str) -> tuple[str, dict]:
-    try:
-        with open(path) as fh:
-            data = json.load(fh)
-    except OSError as exc:
-        raise UsageError(f"cannot read {path}: {exc.strerror}") from None
-    except json.JSONDecodeError as exc:
-        raise UsageError(f"{path} is not JSON: {exc.msg} (line {exc.lineno})") from None
+    data = read_json(path)
     if not isinstance(data, dict) or "network" not in data or "values" not in data:
         raise UsageError(f'{path} must hold a JSON object with "network" and "values"')
     if not isinstance(data["values"], dict) or not data["values"]:

@@ -7,8 +7,6 @@ loop and its J set beside the bound's), or from a network at given values (a rou
 """
 from __future__ import annotations
 
-import json
-
 from formulations.model.vehicle import Vehicle
 from formulations.operating_point import OperatingPoint
 from formulations.paper.presets import resolve
@@ -18,7 +16,8 @@ from formulations.synthesis.pipeline import TRANSFORMERS_REFUSED
 from formulations.synthesis.check import KINDS, MAX_DEGREE
 from formulations.synthesis.verify import VERIFY_RTOL
 from studies.commands.passivity import parse_coeffs
-from studies.options import UsageError, add_network_args, emit, int_at_least, positive_float, values_from
+from studies.options import (UsageError, add_network_args, emit, int_at_least, positive_float, read_json,
+                             values_from)
 from studies.synthesis import loop_J
 
 
@@ -56,13 +55,7 @@ def register(sub):
 def _read_bound(path: str, degree) -> tuple[list, list, dict, dict]:
     if degree is None:
         raise UsageError("--bound-result needs --degree N")
-    try:
-        with open(path) as fh:
-            data = json.load(fh)
-    except OSError as exc:
-        raise UsageError(f"cannot read {path}: {exc.strerror}") from None
-    except json.JSONDecodeError as exc:
-        raise UsageError(f"{path} is not JSON: {exc.msg} (line {exc.lineno})") from None
+    data = read_json(path)
     if not isinstance(data, dict) or not isinstance(data.get("degrees"), list) or "operating_point" not in data:
         raise UsageError(f"{path} is not a bound result (bound.json with \"degrees\" and \"operating_point\")")
     d = next((d for d in data["degrees"] if isinstance(d, dict) and d.get("n") == degree), None)
