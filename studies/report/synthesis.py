@@ -11,11 +11,13 @@ from ..motor.records import practical
 LIST_VALUES_UP_TO = 9
 
 
-def _values(best: dict) -> str:
+def _values(row: dict) -> str:
+    """Each element in parts units and through the motor; ``(out)`` marks a value outside the box."""
+    best = row["best"]
     if best["n_elements"] > LIST_VALUES_UP_TO:
-        return f"{best['n_elements']} values in the section's JSON"
+        return f"{best['n_elements']} values in the section's JSON ({len(row['outside_box'])} outside the box)"
     kk = best["motor_constant"]
-    return "; ".join(f"{n} = {p['electrical']} = {p['mechanical']}"
+    return "; ".join(f"{n} = {p['electrical']} = {p['mechanical']}" + (" (out)" if n in row["outside_box"] else "")
                      for n, p in ((n, practical(n, v, kk)) for n, v in best["values"].items()))
 
 
@@ -28,7 +30,7 @@ def synthesis_section(section: dict | None) -> str:
              "Cauer preamble, atlas and five-element networks matched exactly, Bott-Duffin for the rest; "
              "transformerless), verified from its netlist at 200 frequencies, and the smallest circuit is put back "
              "into the loop as a netlist, optimised no further. Buildable: every element inside the run's element "
-             "box. Values in parts units and through the motor (L a spring, C an inerter, R a damper).", ""]
+             "box; (out) marks an element outside it. Values in parts units and through the motor (L a spring, C an inerter, R a damper).", ""]
     for run in section["runs"]:
         rows = run["rows"]
         if not rows:
@@ -47,7 +49,7 @@ def synthesis_section(section: dict | None) -> str:
                 f"`{a['name']}` ({a['n_elements']}), J {a['J']:.5f}".replace("|", "\\|")
             lines.append(f"| {r['n']} | {cell(r['J_bound'], '.6f')} | {cell(r['J_circuit'], '.6f')} | {b['method']} | "
                          f"{b['n_elements']} ({b['n_resistors']}) | {atlas} | {'yes' if r['buildable'] else 'no'} | "
-                         f"{_values(b)} |")
+                         f"{_values(r)} |")
         lines.append("")
     return "\n".join(lines)
 
