@@ -50,6 +50,7 @@ from .options import dumps, jsonable
 from .pareto import all_fronts, run_fronts
 from .report import render
 from .store import RunStore
+from .synthesis import bound_circuits
 
 #: the bench section: its solvers (None for every available one), seeds per solver and network, and
 #: evaluations per run (None for each solver's default)
@@ -268,6 +269,12 @@ def section_bound(s: Study) -> dict:
     return _relative({"runs": runs}, s.out)
 
 
+def section_synthesis(s: Study) -> dict:
+    """The bound's circuits (:mod:`studies.synthesis`): every optimum of the bound section, synthesised."""
+    runs = [r for r in (s.results.get("bound") or {}).get("runs", []) if isinstance(r, dict)]
+    return {"runs": [bound_circuits(r) for r in runs]}
+
+
 def section_motor(s: Study) -> dict:
     """The motor study (:mod:`studies.motor`) on the budget's grid; at the grid point that is the study's own
     operating point it reads the atlas, bound and Table 2 sections' results instead of solving again."""
@@ -290,6 +297,7 @@ SECTIONS = (
     ("analyses", section_analyses),
     ("atlas", section_atlas),
     ("bound", section_bound),
+    ("synthesis", section_synthesis),
     ("motor", section_motor),
 )
 SECTION_NAMES = tuple(name for name, _ in SECTIONS)

@@ -14,6 +14,7 @@ from .common import with_budget
 from .conclusions import conclusions
 from .motor import motor_section
 from .sections import bench_section, calibration, generic, misprints, passivity, table2_section
+from .synthesis import synthesis_section
 
 
 INTRO = """# hmdv-bridge study report
@@ -41,6 +42,7 @@ def render(results: dict, full: bool) -> str:
         ("analyses", analyses_section(results.get("analyses"))),
         ("atlas", atlas_section(results.get("atlas"))),
         ("bound", bound_section(results.get("bound"))),
+        ("synthesis", synthesis_section(results.get("synthesis"))),
         ("motor", motor_section(results.get("motor"))),
     )
     parts = [_intro(results, full)] + [with_budget(text, results.get(name)) for name, text in sections] + [
