@@ -49,6 +49,7 @@ from formulations.h2.lyapunov import RMS, rms_from_state_space
 from formulations.model.circuit import NUMPY
 from formulations.model.quartercar import OUTPUTS
 from formulations.operating_point import OperatingPoint
+from formulations.problems import pareto
 from formulations.problems.table2 import CONSTRAINTS, table2_problem
 
 #: |theta| bound of every scaled parameter (see the module notes)
@@ -133,6 +134,24 @@ class BoundProblem:
     def objective_and_constraints(self, rms: RMS) -> tuple[float, np.ndarray]:
         """J and g of :meth:`casadi_nlp` from an RMS (the Table 2 ratios)."""
         return self._table2.objective_and_constraints(rms)
+
+    def ratios(self, rms: RMS) -> RMS:
+        """BA, SWS, DTL over the baseline's."""
+        return rms.ratios(self.baseline())
+
+    def casadi_ratios(self):
+        """``(x, {BA, SWS, DTL: ratio to Z0}")`` as CasADi expressions (NaN where the loop is not Hurwitz)."""
+        return _ratios(self.spec, self.point)
+
+    # -- comfort against tyre load over this spec (the limit fronts) -----------------------------
+    def epsilon(self, eps_BA: float):
+        """``min DTL`` s.t. BA <= eps_BA (m/s^2), SWS <= SWS_pas over this spec's admittances: a
+        :class:`formulations.problems.pareto.Scalarised` point of the limit front."""
+        return pareto.epsilon(self, eps_BA)
+
+    def anchor(self, objective: str):
+        """``min objective`` ("BA" or "DTL") s.t. SWS <= SWS_pas over this spec's admittances."""
+        return pareto.anchor(self, objective)
 
     def casadi_nlp(self):
         """``(x, J, g)``: an MX column (dim x 1), J = DTL/DTL_pas, g (3,) as in Table 2.
@@ -230,7 +249,7 @@ def _h2(spec: BoundSpec, point: OperatingPoint):
 
 
 @lru_cache(maxsize=64)
-def _nlp(spec: BoundSpec, point: OperatingPoint):
+def _ratios(spec: BoundSpec, point: OperatingPoint):
     import casadi as ca
 
     h2 = _h2(spec, point)
@@ -241,9 +260,16 @@ def _nlp(spec: BoundSpec, point: OperatingPoint):
     stable = ca.mmin(h2.hurwitz_pivots(x)) > 0
     rms = ca.sqrt(h2.variances(x)) + ca.if_else(stable, 0.0, np.nan)
     base = table2_problem(None, point).baseline()
-    ratios = [rms[i] / base[k] for i, k in enumerate(OUTPUTS)]
-    g = ca.vertcat(*[ratios[OUTPUTS.index(k)] - 1.0 for k in CONSTRAINTS])
-    return x, ratios[OUTPUTS.index("DTL")], g
+    return x, {k: rms[i] / base[k] for i, k in enumerate(OUTPUTS)}
+
+
+@lru_cache(maxsize=64)
+def _nlp(spec: BoundSpec, point: OperatingPoint):
+    import casadi as ca
+
+    x, ratios = _ratios(spec, point)
+    g = ca.vertcat(*[ratios[k] - 1.0 for k in CONSTRAINTS])
+    return x, ratios["DTL"], g
 
 
 __all__ = ["THETA_BOUND", "BoundProblem", "bound_problem"]

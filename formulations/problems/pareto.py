@@ -134,20 +134,35 @@ class ParetoProblem:
     # -- scalarisations --------------------------------------------------------------------
     def epsilon(self, eps_BA: float) -> "Scalarised":
         """min DTL s.t. BA <= eps_BA (m/s^2), SWS <= SWS_pas."""
-        if not (math.isfinite(eps_BA) and eps_BA > 0):
-            raise InputError(f"the BA bound must be positive and finite, got {eps_BA}")
-        return Scalarised(self, "DTL", float(eps_BA))
+        return epsilon(self, eps_BA)
 
     def anchor(self, objective: str) -> "Scalarised":
         """min one objective ("BA" or "DTL") s.t. SWS <= SWS_pas."""
-        if objective not in OBJECTIVES:
-            raise InputError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
-        return Scalarised(self, objective, None)
+        return anchor(self, objective)
+
+
+def epsilon(problem, eps_BA: float) -> "Scalarised":
+    """``min DTL`` s.t. BA <= eps_BA (m/s^2), SWS <= SWS_pas, for any problem with ``baseline()``,
+    ``ratios(rms)`` and ``casadi_ratios()`` (a :class:`ParetoProblem`, or the immittance bound's
+    :class:`~formulations.bound.BoundProblem`)."""
+    if not (math.isfinite(eps_BA) and eps_BA > 0):
+        raise InputError(f"the BA bound must be positive and finite, got {eps_BA}")
+    return Scalarised(problem, "DTL", float(eps_BA))
+
+
+def anchor(problem, objective: str) -> "Scalarised":
+    """``min objective`` ("BA" or "DTL") s.t. SWS <= SWS_pas, for the problems of :func:`epsilon`."""
+    if objective not in OBJECTIVES:
+        raise InputError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+    return Scalarised(problem, objective, None)
 
 
 @dataclass(frozen=True)
 class Scalarised:
-    """``min objective / base`` s.t. [``(BA - eps_BA) / BA_pas <= 0``,] ``SWS / SWS_pas - 1 <= 0``."""
+    """``min objective / base`` s.t. [``(BA - eps_BA) / BA_pas <= 0``,] ``SWS / SWS_pas - 1 <= 0``.
+
+    ``problem`` is anything with ``baseline()``, ``ratios(rms)`` and ``casadi_ratios()``.
+    """
 
     problem: ParetoProblem
     objective: str = "DTL"
