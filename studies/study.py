@@ -28,6 +28,8 @@ from . import bench
 from . import table2 as t2
 from .atlas import run_atlas
 from .bound import run_bound
+from .limit import STUDY as LIMIT
+from .limit import run_limit
 from .motor import run_motor
 from .options import dumps, jsonable
 from .pareto import all_fronts
@@ -180,6 +182,20 @@ def section_bound(s: Study) -> dict:
     return _relative({"runs": runs}, s.out)
 
 
+def section_limit(s: Study) -> dict:
+    """The limit fronts (:mod:`studies.limit`) beside the atlas section's best networks, their Table 2
+    points checked against the bound section's J."""
+    d = s.out / "limit"
+    atlas = [a for a in (s.results.get("atlas") or {}).values() if isinstance(a, dict) and "networks" in a]
+    runs = [r for r in (s.results.get("bound") or {}).get("runs", [])
+            if OperatingPoint.from_dict(r["operating_point"]).key() == s.point.key()]
+    bound_J = {b["n"]: b["J"] for b in runs[0]["degrees"] if b["J"] is not None} if runs else None
+    r = run_limit(point=s.point, out_dir=d, progress=s.progress, atlas=atlas or None, bound_J=bound_J,
+                  **LIMIT[s.budget])
+    return _relative({**jsonable(r), "files": {"png": [str(d / "limit_fronts.png"), str(d / "limit_gaps.png")],
+                                               "md": str(d / "limit.md")}}, s.out)
+
+
 def section_motor(s: Study) -> dict:
     """The motor study (:mod:`studies.motor`): the quick budget runs its small grid with few starts."""
     d = s.out / "motor"
@@ -197,6 +213,7 @@ SECTIONS = (
     ("analyses", section_analyses),
     ("atlas", section_atlas),
     ("bound", section_bound),
+    ("limit", section_limit),
     ("motor", section_motor),
 )
 SECTION_NAMES = tuple(name for name, _ in SECTIONS)

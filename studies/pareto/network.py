@@ -33,7 +33,7 @@ def _best(results) -> Result | None:
 def network_front(pp: ParetoProblem, points: int = DEFAULTS["points"], client=None,
                   n_starts: int = DEFAULTS["n_starts"], anchor_starts: int = DEFAULTS["anchor_starts"],
                   budget: int = DEFAULTS["budget"], seed: int = DEFAULTS["seed"], pilot: int | None = None,
-                  hints=None, progress=None) -> Front:
+                  hints=None, progress=None, grid=None) -> Front:
     """The epsilon-constraint front of one network (see :mod:`studies.pareto`).
 
     Parameters
@@ -52,6 +52,10 @@ def network_front(pp: ParetoProblem, points: int = DEFAULTS["points"], client=No
         Pilot solves that place the grid (default ``max(6, points // 3)``).
     hints : list of array_like, optional
         Extra IPOPT starts for the anchors (log10 values).
+    grid : sequence of float, optional
+        BA bounds (m/s^2) to use instead of a pilot's: those strictly between the anchors' BA are
+        solved (``points`` and ``pilot`` then play no part), so that fronts share their eps
+        values (:mod:`studies.limit`).
     progress : tqdm or None
         Updated once per solve.
     """
@@ -127,16 +131,22 @@ def network_front(pp: ParetoProblem, points: int = DEFAULTS["points"], client=No
         return out
 
     # 2. pilot and grid
-    n_pilot = pilot if pilot is not None else max(6, points // 3)
-    pilot_eps = np.linspace(ba_lo, ba_hi, max(n_pilot, 2))
-    pilot_res = eps_solve_sweep(pilot_eps, best["DTL"].x, "pilot")
-    pilot_pts = [(pp.rms(r.x)["BA"], r.f * base["DTL"]) for r in pilot_res.values() if r.feasible]
-    pilot_pts += [(f[1]["BA"], f[1]["DTL"]) for f in found[:2]]
-    pb = np.array(pilot_pts)
-    keep = nondominated(pb)
     paper_eps = base["BA"] if ba_lo < base["BA"] < ba_hi else None
-    grid = eps_grid(pb[keep, 0], pb[keep, 1], points, snap_to=paper_eps)
-    grid[0], grid[-1] = ba_lo, ba_hi
+    if grid is None:
+        n_pilot = pilot if pilot is not None else max(6, points // 3)
+        pilot_eps = np.linspace(ba_lo, ba_hi, max(n_pilot, 2))
+        pilot_res = eps_solve_sweep(pilot_eps, best["DTL"].x, "pilot")
+        pilot_pts = [(pp.rms(r.x)["BA"], r.f * base["DTL"]) for r in pilot_res.values() if r.feasible]
+        pilot_pts += [(f[1]["BA"], f[1]["DTL"]) for f in found[:2]]
+        pb = np.array(pilot_pts)
+        keep = nondominated(pb)
+        grid = eps_grid(pb[keep, 0], pb[keep, 1], points, snap_to=paper_eps)
+        grid[0], grid[-1] = ba_lo, ba_hi
+    else:
+        n_pilot = 0
+        inner = sorted({float(e) for e in grid if ba_lo < e < ba_hi})
+        grid = np.array([ba_lo, *inner, ba_hi])
+        paper_eps = paper_eps if paper_eps in inner else None
 
     # 3. protection on Dask, meanwhile the final sweep
     problems = {float(e): adapter(pp.epsilon(float(e))) for e in grid}

@@ -9,6 +9,14 @@ from dataclasses import dataclass, field, replace
 
 from formulations.operating_point import OperatingPoint
 
+#: the provenance fields a front and its points carry (``SuspensionProblem.provenance``), flat in ``to_dict()``
+PROVENANCE_KEYS = ("network", "netlist", "speed_m_s", "noise_intensity", "baseline_damping_Ns_per_m",
+                   "motor_constant", "coil_resistance_ohm", "coil_inductance_H", "operating_point")
+
+
+def _provenance(d: dict) -> dict:
+    return {k: d[k] for k in PROVENANCE_KEYS if k in d}
+
 
 @dataclass(frozen=True)
 class Evaluations:
@@ -26,6 +34,10 @@ class Evaluations:
     def to_dict(self) -> dict:
         return {"solves": self.solves, "n_evals": self.n_evals, "n_grad_evals": self.n_grad_evals,
                 "n_hess_evals": self.n_hess_evals, "total": self.total}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Evaluations":
+        return cls(int(d["solves"]), int(d["n_evals"]), int(d["n_grad_evals"]), int(d["n_hess_evals"]))
 
 
 @dataclass(frozen=True)
@@ -75,6 +87,18 @@ class FrontPoint:
             out.update(dominates_conventional=self.dominates_conventional, dtl_reduction_N=self.dtl_reduction_N,
                        dtl_reduction_pct=self.dtl_reduction_pct)
         return out
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "FrontPoint":
+        """The point of :meth:`to_dict` (a checkpoint read back)."""
+        return cls(provenance=_provenance(d), solver=d["solver"], seed=d["seed"], origin=d["origin"],
+                   eps_BA=d["eps_BA"], x=tuple(d["x"]), values=dict(d["values"]),
+                   rms=None if d["rms"] is None else dict(d["rms"]),
+                   ratios=None if d["ratios"] is None else dict(d["ratios"]), feasible=bool(d["feasible"]),
+                   status=d["status"], paper_problem=bool(d["paper_problem"]),
+                   meets_table2_problem=d.get("meets_table2_problem"),
+                   dominates_conventional=d.get("dominates_conventional"), dtl_reduction_N=d.get("dtl_reduction_N"),
+                   dtl_reduction_pct=d.get("dtl_reduction_pct"))
 
 
 @dataclass(frozen=True)
@@ -206,6 +230,23 @@ class Front:
         if self.dominance is not None:
             out["dominance"] = self.dominance.to_dict()
         return out
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Front":
+        """The front of :meth:`to_dict` (a checkpoint read back); a ``dominance`` is not restored
+        (attach it again with :meth:`with_dominance`)."""
+        point = lambda p: None if p is None else FrontPoint.from_dict(p)  # noqa: E731
+        return cls(label=d["label"], method=d["method"], names=tuple(d["names"]), provenance=_provenance(d),
+                   baseline_rms=dict(d["baseline_rms"]), points=tuple(FrontPoint.from_dict(p) for p in d["points"]),
+                   n_dominated=int(d["n_dominated"]), n_infeasible=int(d["n_infeasible"]),
+                   paper_point=point(d["paper_point"]), evaluations=Evaluations.from_dict(d["evaluations"]),
+                   wall_s=float(d["wall_s"]), hypervolume=float(d["hypervolume"]),
+                   reference_point=tuple(d["reference_point"]), settings=dict(d["settings"]),
+                   eps_grid=None if d.get("eps_grid") is None else tuple(d["eps_grid"]),
+                   anchors=None if d.get("anchors") is None else {k: point(p) for k, p in d["anchors"].items()},
+                   infeasible=d.get("infeasible"), least_SWS_ratio=d.get("least_SWS_ratio"),
+                   closest=point(d.get("closest")), baseline_point=point(d.get("baseline_point")),
+                   monotone=d.get("monotone"))
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,7 @@ from .analyses import analyses_section
 from .atlas import atlas_section
 from .bound import bound_section
 from .conclusions import conclusions
+from .limit import limit_section
 from .motor import motor_section
 from .sections import bench_section, calibration, generic, misprints, passivity, table2_section
 
@@ -34,7 +35,7 @@ def render(results: dict, full: bool) -> str:
              passivity(results.get("passivity_paper")),
              generic("Pareto fronts of comfort against tyre load", results.get("pareto")),
              analyses_section(results.get("analyses")), atlas_section(results.get("atlas")),
-             bound_section(results.get("bound")),
+             bound_section(results.get("bound")), limit_section(results.get("limit")),
              motor_section(results.get("motor")), conclusions(results),
              _timings(results)]
     return "\n\n".join(p for p in parts if p) + "\n"

@@ -1,0 +1,173 @@
+"""Outputs of a limit-front run: the markdown summary, CSV, JSON and the two figures.
+
+``limit_fronts.png``: the limit fronts of each degree as lines (passive solid, active dashed), the
+network fronts as markers in the colour of their degree, Z0 and Z0* marked, BA_pas dotted.
+``limit_gaps.png``: each network's relative BA gap at equal DTL along its front, against DTL.
+"""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+from ..markdown import cell, table
+from ..options import write_json
+from .result import LimitResult
+
+
+def rows(r: LimitResult) -> list[dict]:
+    """One row per front (limit and network): degree, hypervolume, ranges, Table 2 point, gaps."""
+    out = []
+    for f in r.fronts + r.active:
+        pts = f.points
+        out.append({"front": f"limit n={f.degree}" + (" active" if f.active else ""), "degree": f.degree,
+                    "points": len(pts), "hypervolume": f.hypervolume,
+                    "BA_min": min((p.ba for p in pts), default=None), "DTL_min": min((p.dtl for p in pts), default=None),
+                    "table2_J": None if f.table2 is None else f.table2.ratios["DTL"], "max_gap": None,
+                    "mean_gap": None, "reach": None, "end": None})
+    for g in r.networks:
+        pts = g.front.points
+        out.append({"front": g.network.label, "degree": g.network.reactive, "points": len(pts),
+                    "hypervolume": g.front.hypervolume, "BA_min": min((p.ba for p in pts), default=None),
+                    "DTL_min": min((p.dtl for p in pts), default=None),
+                    "table2_J": None if g.front.paper_point is None else g.front.paper_point.ratios["DTL"],
+                    "max_gap": g.max_gap, "mean_gap": g.mean_gap, "reach": g.reach, "end": g.end})
+    return out
+
+
+def _pct(x) -> str:
+    return "-" if x is None else f"{100 * x:.3f}%"
+
+
+def markdown(r: LimitResult) -> str:
+    """The run's table and checks, every number from ``r``."""
+    ref = r.reference_point
+    lines = [f"Limit fronts at {r.point.speed_m_s:g} m/s: for each McMillan degree n the front of RMS BA against "
+             f"RMS DTL (SWS <= SWS_pas) of the best positive-real admittance of degree n"
+             + (" (and, 'active', of the best stable one)" if r.active else "")
+             + f"; hypervolume in (BA/BA_pas, DTL/DTL_pas) against ({ref[0]:g}, {ref[1]:g}). Network fronts on the "
+               "same BA grid; gap = relative BA excess over the limit of the network's degree at equal DTL; "
+               f"'reach' = share of the network's points within {_pct(1e-3)} of it.", "",
+             ]
+    head = ["front", "degree", "points", "hypervolume", "BA min (m/s^2)", "DTL min (N)", "J at BA_pas", "max gap",
+            "mean gap", "reach", "largest gap at"]
+    lines += table([[w["front"], w["degree"], w["points"], f"{w['hypervolume']:.5f}", cell(w["BA_min"], ".4f"),
+                     cell(w["DTL_min"], ".1f"), cell(w["table2_J"], ".6f"), _pct(w["max_gap"]), _pct(w["mean_gap"]),
+                     "-" if w["reach"] is None else f"{100 * w['reach']:.0f}%", w["end"] or "-"] for w in rows(r)],
+                   head)
+    c = r.checks
+    lines += ["", "Checks (tolerance " + f"{c['rtol']:g}" + "): "
+              + "; ".join(f"{k.replace('_', ' ')} {'ok' if v['ok'] else 'FAILED'}" for k, v in c.items()
+                          if isinstance(v, dict) and "ok" in v) + "."]
+    lines.append(f"{r.n_solved} solves ({r.n_resumed} resumed), {r.wall_s:.1f} s on {r.scheduler}.")
+    for note in r.notes:
+        lines.append(f"_{note}._")
+    return "\n".join(lines)
+
+
+def write_csv(path, r: LimitResult) -> Path:
+    """One row per point of every front: front, degree, active, eps, RMS (SI), ratios, gap, origin."""
+    path = Path(path)
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["front", "degree", "active", "box", "eps_BA", "BA_m_s2", "SWS_m", "DTL_N", "BA_ratio",
+                    "SWS_ratio", "DTL_ratio", "gap", "positive_real", "origin", "speed_m_s"])
+        for f in r.fronts + r.active:
+            for p in f.points:
+                w.writerow(["limit", f.degree, f.active, "", p.eps_BA, p.rms["BA"], p.rms["SWS"], p.rms["DTL"],
+                            p.ratios["BA"], p.ratios["SWS"], p.ratios["DTL"], "", p.positive_real, p.origin,
+                            r.point.speed_m_s])
+        for g in r.networks:
+            for k, p in enumerate(g.front.points):
+                w.writerow([g.network.name, g.network.reactive, False, g.network.box, p.eps_BA, p.rms["BA"],
+                            p.rms["SWS"], p.rms["DTL"], p.ratios["BA"], p.ratios["SWS"], p.ratios["DTL"],
+                            g.gaps[k] if k < len(g.gaps) else "", True, p.origin, r.point.speed_m_s])
+    return path
+
+
+def plot_fronts(path, r: LimitResult) -> Path:
+    """The limit fronts as lines, the network fronts as markers, Z0 and Z0* marked."""
+    import matplotlib  # heavy: only when a figure is drawn
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(10, 6.5))
+    cmap = plt.get_cmap("viridis")
+    n_max = max(1, len(r.fronts) - 1)
+    colour = lambda n: cmap(0.9 * n / n_max)  # noqa: E731
+    for f in r.fronts + r.active:
+        if f.points:
+            ax.plot([p.ba for p in f.points], [p.dtl for p in f.points], "--" if f.active else "-",
+                    color=colour(f.degree), lw=1.8 if not f.active else 1.2,
+                    label=f"limit n = {f.degree}{' active' if f.active else ''} (HV {f.hypervolume:.4f})")
+    markers = "osD^v<>ph*"
+    for k, g in enumerate(r.networks):
+        if g.front.points:
+            ax.plot([p.ba for p in g.front.points], [p.dtl for p in g.front.points], markers[k % len(markers)],
+                    ms=4.5, mfc="none", color=colour(min(g.network.reactive, n_max)),
+                    label=f"{g.network.name} [{g.network.box}], K = {g.network.reactive}")
+    b = r.baseline_rms
+    ax.plot(b["BA"], b["DTL"], "ks", ms=8, mfc="w", label="Z0 (baseline damper)")
+    z = r.z0_star
+    if z.get("rms"):
+        ax.plot(z["rms"]["BA"], z["rms"]["DTL"], "k*", ms=13,
+                label=f"Z0* (best damper, c = {z['damping_Ns_per_m']:.0f} N s/m)")
+    ax.axvline(b["BA"], color="0.6", ls=":", lw=1)
+    ax.set_xlabel("RMS body acceleration BA (m/s$^2$)")
+    ax.set_ylabel("RMS dynamic tyre load DTL (N)")
+    ax.set_title(f"Limit fronts of each McMillan degree and network fronts, {r.point.speed_m_s:g} m/s, "
+                 "SWS <= SWS_pas (dotted: BA_pas)", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, ncol=2, loc="upper right")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def plot_gaps(path, r: LimitResult) -> Path:
+    """Each network's relative BA gap at equal DTL to the limit front of its degree, along its front."""
+    import matplotlib  # heavy: only when a figure is drawn
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 5.5))
+    markers = "osD^v<>ph*"
+    cmap = plt.get_cmap("tab10")
+    for k, g in enumerate(r.networks):
+        pts = [(p.dtl, 100 * gap) for p, gap in zip(g.front.points, g.gaps) if gap is not None]
+        if pts:
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "-" + markers[k % len(markers)], ms=4, lw=1,
+                    color=cmap(k % 10), label=f"{g.network.name} [{g.network.box}], K = {g.network.reactive}")
+    ax.axhline(0.0, color="k", lw=1)
+    ax.set_xlabel("RMS dynamic tyre load DTL (N)")
+    ax.set_ylabel("BA above the limit front of degree K at equal DTL (%)")
+    ax.set_title("Gap to the limit along the front (0: the network reaches the limit)", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+#: the files :func:`write_outputs` writes (besides the checkpoints)
+FILES = {"json": "limit.json", "csv": "limit.csv", "md": "limit.md", "fronts": "limit_fronts.png",
+         "gaps": "limit_gaps.png"}
+
+
+def write_outputs(r: LimitResult, out_dir) -> dict:
+    """``limit.json``, ``limit.csv``, ``limit.md``, ``limit_fronts.png`` and ``limit_gaps.png`` in ``out_dir``."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    files = {"json": write_json(out / FILES["json"], r), "csv": write_csv(out / FILES["csv"], r),
+             "md": out / FILES["md"], "png": [plot_fronts(out / FILES["fronts"], r), plot_gaps(out / FILES["gaps"], r)]}
+    files["md"].write_text(markdown(r) + "\n")
+    return {k: [str(p) for p in v] if isinstance(v, list) else str(v) for k, v in files.items()}
+
+
+__all__ = ["FILES", "markdown", "plot_fronts", "plot_gaps", "rows", "write_csv", "write_outputs"]

@@ -1,0 +1,47 @@
+"""The checkpoints of a run (:mod:`studies.store`): ``limit.jsonl`` one solve per line, ``verdicts.jsonl``
+one front point's admittance and verdict per line (``networks.jsonl``: :mod:`.networks`)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from formulations.bound import BoundSpec
+from formulations.operating_point import OperatingPoint
+
+from ..bound.record import spec_key
+from ..store import JsonlStore
+from .record import LimitSolve
+
+
+class LimitStore(JsonlStore):
+    """The solves, keyed by :meth:`LimitSolve.key`."""
+
+    kind = LimitSolve
+
+
+@dataclass(frozen=True)
+class VerdictRecord:
+    """The admittance of a front point (``num``, ``den``, ``degree``) and the project's verdict on it."""
+
+    spec: BoundSpec
+    point: OperatingPoint
+    x_digest: str
+    verdict: dict
+
+    def key(self) -> tuple:
+        return (spec_key(self.spec), self.point.key(), self.x_digest)
+
+    def to_dict(self) -> dict:
+        return {"spec": self.spec.to_dict(), "point": self.point.to_dict(), "x_digest": self.x_digest,
+                "verdict": dict(self.verdict)}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "VerdictRecord":
+        return cls(BoundSpec.from_dict(d["spec"]), OperatingPoint.from_dict(d["point"]), d["x_digest"],
+                   dict(d["verdict"]))
+
+
+class VerdictStore(JsonlStore):
+    kind = VerdictRecord
+
+
+__all__ = ["LimitStore", "VerdictRecord", "VerdictStore"]
