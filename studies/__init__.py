@@ -9,7 +9,9 @@ nothing heavy; the ``hmdv`` tool starts fast):
   :func:`formulations.pareto_problem`, e.g. ``.epsilon(eps_BA)``);
 * Pareto fronts: :func:`run_fronts` -> :class:`FrontSet`, and :func:`plot_fronts` to draw them;
 * the topology atlas on Dask: :func:`run_atlas` -> :class:`AtlasResult`;
-* the immittance bound on Dask: :func:`run_bound` -> :class:`BoundResult`.
+* the immittance bound on Dask: :func:`run_bound` -> :class:`BoundResult`;
+* the limit fronts (comfort against tyre load of the best positive-real admittance of each degree,
+  the networks' fronts beside them) on Dask: :func:`run_limit` -> :class:`LimitResult`.
 
 Every result is a frozen dataclass with ``to_dict()``. Bad input raises the project's own
 errors: :class:`formulations.InputError` (and its :class:`~formulations.NetlistError`), and
@@ -44,6 +46,8 @@ _EXPORTS = {
     "AtlasResult": "studies.atlas.result",
     "run_bound": "studies.bound.engine",
     "BoundResult": "studies.bound.result",
+    "run_limit": "studies.limit.engine",
+    "LimitResult": "studies.limit.result",
 }
 
 __all__ = list(_EXPORTS)
@@ -69,6 +73,8 @@ if TYPE_CHECKING:   # for type checkers and IDEs; at run time the names load laz
     from studies.atlas.result import AtlasResult
     from studies.bound.engine import run_bound
     from studies.bound.result import BoundResult
+    from studies.limit.engine import run_limit
+    from studies.limit.result import LimitResult
     from studies.pareto.adapter import ScalarisedProblem
     from studies.pareto.results import FrontSet
     from studies.pareto.run import run_fronts

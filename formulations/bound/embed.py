@@ -52,29 +52,22 @@ R_FLOOR = 1e-12
 KYP_TOLERANCES = dict(tol_gap_abs=1e-11, tol_gap_rel=1e-11, tol_feas=1e-11)
 #: a KYP solve whose margin is above -this counts (the realisation's rounding near the boundary)
 KYP_MARGIN_TOL = 1e-6
-#: states of the realisation whose Hankel singular value (relative to the peak gain) is below this
-#: are dropped: a nearly cancelling pole-zero pair makes the KYP solution ill-determined
-HANKEL_TOL = 1e-10
 
 
-def kyp_solution(A, B, C, D: float, touching=()) -> np.ndarray:
-    """X > 0 with ``M(X) = [[A^T X + X A, X B - C^T], [B^T X - C, -2 D]] <= 0``, of largest margin.
+def kyp_solutions(A, B, C, D: float, touching=()):
+    """Solutions X > 0 of ``M(X) = [[A^T X + X A, X B - C^T], [B^T X - C, -2 D]] <= 0``, each of largest
+    margin under one formulation; the caller keeps the one that reproduces the function best.
 
     ``touching`` are the (scaled) frequencies where the real part of ``C (jw - A)^-1 B + D``
     vanishes. Every solution has ``M(X) u = 0`` there, ``u = [(jw - A)^-1 B; 1]`` (``u* M u = -2 Re``,
-    and M <= 0), and at infinity when D = 0 (``u = [0; 1]``), so the LMI has no interior: those
-    null vectors are imposed and the margin is maximised on the rest (facial reduction), which keeps
-    the solve accurate. Where that solve fails (a realisation too close to the boundary for the
-    reduction's rounding) the plain LMI is solved.
-
-    Raises
-    ------
-    InputError
-        No such X (the realisation is not positive real) or the solve failed.
+    and M <= 0), and at infinity when D = 0 (``u = [0; 1]``), so the LMI has no interior. The
+    formulations: those null vectors imposed (``M V = 0``; facial reduction), the same without the
+    products ``V^T M V`` (which rounding of the realisation may leave slightly nonzero), and the plain
+    LMI.
 
     Examples
     --------
-    >>> X = kyp_solution(np.array([[-1.0]]), np.array([[1.0]]), np.array([[1.0]]), 0.0)   # 1/(s+1)
+    >>> X = next(kyp_solutions(np.array([[-1.0]]), np.array([[1.0]]), np.array([[1.0]]), 0.0))   # 1/(s+1)
     >>> round(float(X[0, 0]), 6)
     1.0
     """
@@ -83,17 +76,16 @@ def kyp_solution(A, B, C, D: float, touching=()) -> np.ndarray:
     for w in touching:
         u = np.concatenate([np.linalg.solve(1j * w * np.eye(n) - A, B).ravel(), [1.0]])
         null += [u.real, u.imag]
-    status = "not solved"
-    for vectors in ([null, []] if null else [[]]):
-        X, t, status = _kyp_lmi(A, B, C, D, vectors)
+    variants = [(null, True), (null, False), ([], False)] if null else [([], False)]
+    for vectors, whole in variants:
+        X, t = _kyp_lmi(A, B, C, D, vectors, whole)
         if X is not None and np.linalg.eigvalsh(X)[0] > 0 and t >= -KYP_MARGIN_TOL:
-            return X
-    raise InputError(f"no KYP solution with X > 0 (status {status}): the immittance is not positive real")
+            yield X
 
 
-def _kyp_lmi(A, B, C, D, null):
-    """One solve: max t s.t. M + t Q Q^T <= 0, Q^T M V = 0 (V the null vectors' span, Q its complement),
-    t I <= X <= 1e6 I; returns (X, t, status)."""
+def _kyp_lmi(A, B, C, D, null, whole: bool):
+    """One solve: max t s.t. M + t Q Q^T <= 0, M V = 0 (``whole``) or Q^T M V = 0 (V the null vectors'
+    span, Q its complement), t I <= X <= 1e6 I; returns (X, t), or (None, None) if it failed."""
     import cvxpy as cp  # heavy: only a conversion needs it
 
     n = A.shape[0]
@@ -108,19 +100,18 @@ def _kyp_lmi(A, B, C, D, null):
     off = X @ B - C.T
     M = cp.bmat([[A.T @ X + X @ A, off], [off.T, np.array([[-2.0 * D]])]])
     cons = [(M + M.T) / 2 + t * (Q @ Q.T) << 0, X >> t * np.eye(n), X << 1e6 * np.eye(n), t <= 1.0]
-    if V.shape[1] and Q.shape[1]:
-        # u* M u = -2 Re is the same for every X: only the other products are constraints
-        cons.append(Q.T @ M @ V == 0)
+    if V.shape[1] and (whole or Q.shape[1]):
+        cons.append((M @ V if whole else Q.T @ M @ V) == 0)
     prob = cp.Problem(cp.Maximize(t), cons)
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore")    # "inaccurate" is judged by the margin below
+            warnings.simplefilter("ignore")    # "inaccurate" is judged by the margin and the response
             prob.solve(solver=cp.CLARABEL, **KYP_TOLERANCES)
     except cp.error.SolverError:
-        return None, None, "solver_error"
+        return None, None
     if X.value is None or t.value is None or prob.status not in ("optimal", "optimal_inaccurate"):
-        return None, None, prob.status
-    return (X.value + X.value.T) / 2, float(t.value), prob.status
+        return None, None
+    return (X.value + X.value.T) / 2, float(t.value)
 
 
 def touching_frequencies(y: Admittance) -> list[float]:
@@ -141,14 +132,44 @@ def _psd(W: np.ndarray) -> np.ndarray:
     return (V * np.maximum(lam, 0.0)) @ V.T
 
 
+def _response(A, B, C, D, w) -> np.ndarray:
+    n = A.shape[0]
+    return np.array([(C @ np.linalg.solve(1j * x * np.eye(n) - A, B))[0, 0] + D for x in w])
+
+
 def identity_kyp_coordinates(A, B, C, D: float, touching=()):
     """``(A, B, C, D)`` of the same transfer function in coordinates where the KYP solution is I,
-    with the dissipation matrix ``[[-(A + A^T)/2, (C^T - B)/2], [., D]]`` projected onto the PSD cone
-    (``touching``: see :func:`kyp_solution`)."""
+    with the dissipation matrix ``[[-(A + A^T)/2, (C^T - B)/2], [., D]]`` projected onto the PSD cone:
+    of the solutions of :func:`kyp_solutions`, the one whose projection changes the response least.
+
+    Raises
+    ------
+    InputError
+        No KYP solution: the function is not positive real.
+    """
     n = A.shape[0]
     if n == 0:
         return A, B, C, max(float(D), 0.0)
-    X = kyp_solution(A, B, C, D, touching)
+    lam = np.abs(np.linalg.eigvals(A))
+    w = np.logspace(np.log10(max(lam.min(), 1e-6)) - 2, np.log10(max(lam.max(), 1e-6)) + 2, 200)
+    ref = _response(A, B, C, D, w)
+    scale = max(float(np.max(np.abs(ref))), abs(D), 1e-300)
+    best, best_err = None, np.inf
+    for X in kyp_solutions(A, B, C, D, touching):
+        out = _to_identity(X, A, B, C, D)
+        err = float(np.max(np.abs(_response(*out, w) - ref))) / scale
+        if err < best_err:
+            best, best_err = out, err
+        if best_err < 1e-12:
+            break
+    if best is None:
+        raise InputError("no KYP solution with X > 0: the immittance is not positive real")
+    return best
+
+
+def _to_identity(X, A, B, C, D):
+    """The realisation in the coordinates x -> X^(1/2) x, its dissipation matrix projected PSD."""
+    n = A.shape[0]
     lam, V = np.linalg.eigh(X)
     T, Ti = (V * np.sqrt(lam)) @ V.T, (V / np.sqrt(lam)) @ V.T
     A, B, C = T @ A @ Ti, T @ B, C @ Ti
@@ -198,19 +219,14 @@ def _lossless_blocks(split, w0: float, k0: float):
 
 
 def _rest(split, w0: float, k0: float):
-    """The stable rest of the scaled immittance, ``(A, B, C)`` in p = s / w0 (divided by k0), without
-    the balanced states of Hankel singular value below :data:`HANKEL_TOL`."""
+    """The stable rest of the scaled immittance, ``(A, B, C)`` in p = s / w0 (divided by k0)."""
     real = realise(split)
     if real.unstable:
         raise InputError(f"a pole in the right half-plane at s = {real.unstable[0]:.4g}: not positive real")
-    parts = []
-    for blk in real.blocks:
-        keep = blk.hankel > HANKEL_TOL if blk.balanced else np.ones(blk.A.shape[0], dtype=bool)
-        if keep.any():
-            alpha = real.w_ref * blk.v / w0             # z / v_k = p / alpha_k, z = s / w_ref
-            root = np.sqrt(alpha * real.gain / k0)
-            parts.append((alpha * blk.A[np.ix_(keep, keep)], root * blk.B[keep], root * blk.C[:, keep]))
-    return _blockdiag(parts)
+    A, B, C, v = real.stacked()
+    alpha = real.w_ref * v / w0                 # z / v_k = p / alpha_k, z = s / w_ref
+    root = np.sqrt(alpha * real.gain / k0)
+    return alpha[:, None] * A, root[:, None] * B, C * root[None, :]
 
 
 def _blockdiag(blocks):
@@ -276,13 +292,15 @@ def form_point(spec: BoundSpec, y: Admittance, point: OperatingPoint | None = No
     b = max(b, 0.0)
     if b > 0 and not spec.improper:
         raise InputError("this immittance has a pole at infinity: it needs the improper branch")
+    rest, lossless = _rest(split, w0, k0), _lossless_blocks(split, w0, k0)
+    n = rest[0].shape[0] + sum(blk[0].shape[0] for blk in lossless)
+    if n > spec.n_states:
+        raise InputError(f"the immittance has McMillan degree {n + (1 if b > 0 else 0)}, more than {spec}")
     touching = [w / w0 for w in touching_frequencies(y)]
-    A, B, C, D = identity_kyp_coordinates(*_rest(split, w0, k0), d / k0, touching)
-    A, B, C = _blockdiag([(A, B, C)] + _lossless_blocks(split, w0, k0))
+    A, B, C, D = identity_kyp_coordinates(*rest, d / k0, touching)
+    A, B, C = _blockdiag([(A, B, C)] + lossless)
     values, n = passive_parameters(A, B, C, D, b)
     source = BoundSpec(n + (1 if spec.improper else 0), "improper" if spec.improper else "proper")
-    if source.n_states > spec.n_states:
-        raise InputError(f"the immittance has McMillan degree {n + (1 if b > 0 else 0)}, more than {spec}")
     x = form.pad(spec, np.array([values[k] for k in form.parameter_names(source)]), source)
     prob = BoundProblem(spec, point)
     return np.clip(x, prob.lower, prob.upper)
@@ -303,5 +321,5 @@ def network_point(spec: BoundSpec, network, values: dict, point: OperatingPoint 
     return form_point(spec, Admittance.from_netlist(net, net.check_values(values)), point)
 
 
-__all__ = ["KYP_TOLERANCES", "R_FLOOR", "ZERO_RTOL", "form_point", "identity_kyp_coordinates", "kyp_solution",
+__all__ = ["KYP_TOLERANCES", "R_FLOOR", "ZERO_RTOL", "form_point", "identity_kyp_coordinates", "kyp_solutions",
            "network_point", "passive_parameters"]

@@ -18,8 +18,10 @@ finds them solved. The steps, for a degree n and each branch of the form:
 * **polish** the best of the branches at IPOPT's tight tolerance;
 * **refine** where a point of the front below (degree n-1, the passive front for the active chain) or
   of a network of n reactive elements is not weakly dominated by the front (within
-  :data:`~studies.limit.settings.RTOL`): one more eps at its BA, started from that design. Those eps
-  join the higher degrees' grids.
+  :data:`~studies.limit.settings.RTOL`): the limit solve missed its optimum there, so it is solved
+  again at that point's eps (or, for an anchor, at its BA: a new eps, which the higher degrees
+  inherit), started from that point's design -- a network's admittance put into the form
+  (:func:`formulations.bound.embed.network_point`).
 """
 from __future__ import annotations
 
@@ -112,7 +114,9 @@ class Chain:
         prob = bound_problem(spec, self.e.point)
         x = np.asarray(prob.pad(np.asarray(rec.x, float), rec.spec), float)
         out = [(label, x)]
-        if spec.n_states > rec.spec.n_states or spec.active != rec.spec.active:
+        # at the exact pad the new parameters are stationary (beta enters squared, a new state is
+        # uncontrollable and unobservable): IPOPT needs a nudge to leave the smaller spec's optimum
+        if spec != rec.spec:
             rng = self.rng(spec.degree, spec.branch, label + eps_key(rec.eps_BA))
             out.append((label + "~", np.clip(x + NUDGE * (1 + np.abs(x)) * rng.standard_normal(x.size),
                                              prob.lower, prob.upper)))
@@ -157,8 +161,8 @@ class Chain:
                   for b in branches(n) for obj in OBJECTIVES if (r := self.anchor.get((n, b, obj))) is not None])
 
     # -- the epsilon-constraint points of one degree ---------------------------------------------
-    def point_starts(self, spec, e, nets):
-        """The independent starts of eps ``e``: padded from degree n-1, the passive point, networks, random."""
+    def point_starts(self, spec, e):
+        """The independent starts of eps ``e``: padded from degree n-1, the passive point, random."""
         n, out = spec.degree, []
         for src in padding_sources(spec):
             rec = self.chosen.get((n - 1, src, eps_key(e))) or self.anchor.get((n - 1, src, "BA"))
@@ -168,18 +172,16 @@ class Chain:
             rec = self.passive.chosen.get((n, spec.branch, eps_key(e)))
             if rec is not None:
                 out += self.padded(spec, rec, "passive")
-        for label, design in nets.get(eps_key(e), []):
-            out.append((f"net:{label}", design))
         out += self.randoms(spec, self.e.starts, eps_key(e))
         return out
 
-    def solve_points(self, n, eps_values, nets):
+    def solve_points(self, n, eps_values):
         """Independent starts, the warm-started sweep, repair and polish at ``eps_values`` (degree n)."""
         eps_values = sorted(set(eps_values))
         if not eps_values:
             return
         jobs = [self.job(self.spec(n, b), "DTL", e, lab, x0) for e in eps_values for b in branches(n)
-                for lab, x0 in self.point_starts(self.spec(n, b), e, nets)]
+                for lab, x0 in self.point_starts(self.spec(n, b), e)]
         self.run(jobs)
         self.sweep(n, eps_values, "sweep")
         self.repair(n, eps_values)
@@ -215,13 +217,12 @@ class Chain:
         recs += [self.best_anchor(n, obj) for obj in OBJECTIVES]
         return [r for r in recs if r is not None]
 
-    def run_degree(self, n: int, grid, nets=None, others=()):
+    def run_degree(self, n: int, grid, others=()):
         """The front of degree n on ``grid`` (and the refinement eps of the degrees below).
 
-        ``nets`` maps eps keys to ``[(label, (netlist, values))]`` of networks of n reactive elements;
-        ``others`` are (BA, DTL, design-or-record) the front must dominate besides degree n-1's.
+        ``others`` are (BA, DTL, design, eps) of network points the front must dominate besides the
+        front of degree n-1's (design: ``(netlist, values)``; eps: the BA bound they solved, or None).
         """
-        nets = nets or {}
         span = self.range(n)
         if span is None:
             self.eps[n] = []
@@ -229,31 +230,33 @@ class Chain:
         lo, hi = span
         eps_values = sorted(e for e in set(map(float, grid)) | self.extra if lo < e < hi)
         self.eps[n] = list(eps_values)
-        self.solve_points(n, eps_values, nets)
+        self.solve_points(n, eps_values)
         self.refine(n, others)
 
     def refine(self, n, others):
-        """One more eps at the BA of each point below or of a network that the front does not dominate
-        (and the least-BA anchor again from any such point left of it)."""
+        """Where a point below or of a network is not weakly dominated by the front: solve again at its
+        eps (when the front has it), else at its BA (a new eps, which the degrees above inherit), or
+        the least-BA anchor if it lies left of it, each started from that point's design."""
         self.refined[n] = 0
         for _ in range(REFINE_ROUNDS):
             pts = [(r.ba, r.dtl) for r in self.front_points(n)]
-            cands = [(r.ba, r.dtl, r) for r in (self.front_points(n - 1) if n >= 1 else [])]
+            cands = [(r.ba, r.dtl, r, r.eps_BA) for r in (self.front_points(n - 1) if n >= 1 else [])]
             if self.active and self.passive is not None:
-                cands += [(r.ba, r.dtl, r) for r in self.passive.front_points(n)]
+                cands += [(r.ba, r.dtl, r, r.eps_BA) for r in self.passive.front_points(n)]
             cands += list(others)
+            lo, known = self.range(n)[0], {eps_key(e) for e in self.eps[n]}
             todo = {}
-            for ba, dtl, src in cands:
+            for ba, dtl, src, eps in cands:
                 if not dominated((ba, dtl), pts):
-                    todo.setdefault(float(ba), []).append(src)
+                    e = float(eps) if eps is not None and eps_key(eps) in known else float(ba)
+                    todo.setdefault(e, []).append(src)
             if not todo:
                 return
-            lo = self.range(n)[0]
             jobs = []
             for e, srcs in todo.items():
+                objective, eps = ("BA", None) if e < lo else ("DTL", e)
                 for b in branches(n):
                     spec = self.spec(n, b)
-                    objective, eps = ("BA", None) if e < lo else ("DTL", e)
                     for k, src in enumerate(srcs):
                         jobs += [self.job(spec, objective, eps, f"refine:{lab}", x0)
                                  for lab, x0 in self.designs(spec, src, k)]
@@ -266,9 +269,10 @@ class Chain:
                       for e in new if (r := self.best_at(n, e)) is not None])
             self.run([self.job(self.spec(n, b), "BA", None, POLISH, np.asarray(r.x, float), POLISH_TOL)
                       for b in branches(n) if (r := self.anchor.get((n, b, "BA"))) is not None])
-            self.eps[n] = sorted(set(self.eps[n]) | set(new))
-            self.extra |= set(new)
-            self.refined[n] += len(new)
+            added = [e for e in new if eps_key(e) not in known]
+            self.eps[n] = sorted(set(self.eps[n]) | set(added))
+            self.extra |= set(added)
+            self.refined[n] += len(added)
 
     def designs(self, spec, src, k):
         """The starts ``src`` gives ``spec``: a network's design as is (put into the form on the worker),

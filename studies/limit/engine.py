@@ -12,9 +12,9 @@ Order of a run (the chains are :class:`~studies.limit.chain.Chain`):
    largest BA of any degree's least-DTL anchor;
 3. the network fronts on that grid (:func:`studies.pareto.network_front`: its anchors, then the
    grid's BA bounds between them), so that a network and the limit share their eps values;
-4. the passive fronts, degree by degree, each point started from the front below at the same eps and
-   from the design of every network of n reactive elements at that eps, then refined where a point
-   of the front below or of such a network is not dominated;
+4. the passive fronts, degree by degree, each point started from the front below at the same eps, then
+   refined where a point of the front below or of a network of n reactive elements is not dominated
+   (started from that point's design);
 5. with ``active``: the same for any stable admittance, started from the passive points (the grid
    extended to the active anchors' BA range);
 6. the verdict on every front point's admittance, the gaps and the checks.
@@ -46,7 +46,6 @@ from ..pareto.settings import REFERENCE_POINT
 from . import gaps as G
 from .chain import Chain
 from .networks import NetworkStore, best_networks, network_fronts
-from .record import eps_key
 from .result import LimitFront, LimitPoint, LimitResult, NetworkGap
 from .settings import DEFAULTS, NETWORK_SETTINGS, RTOL
 from .solve import MAX_ITER, judge, solve_start
@@ -121,19 +120,10 @@ def _extend(grid: np.ndarray, lo: float, hi: float) -> np.ndarray:
     return np.unique(np.concatenate([grid, extra]))
 
 
-def _network_inputs(fronts: dict, nets, n: int):
-    """For degree n: ``{eps key: [(label, (netlist, values))]}`` of the network points at grid eps, and
-    every network point as (BA, DTL, (netlist, values)) for the refinement."""
-    at, others = {}, []
-    for net in nets:
-        if net.reactive != n or net.label not in fronts:
-            continue
-        for p in fronts[net.label].front.points:
-            design = (net.netlist, dict(p.values))
-            others.append((p.ba, p.dtl, design))
-            if p.eps_BA is not None:
-                at.setdefault(eps_key(p.eps_BA), []).append((net.label, design))
-    return at, others
+def _network_points(fronts: dict, nets, n: int) -> list:
+    """(BA, DTL, (netlist, values), eps) of every front point of the networks of n reactive elements."""
+    return [(p.ba, p.dtl, (net.netlist, dict(p.values)), p.eps_BA)
+            for net in nets if net.reactive == n and net.label in fronts for p in fronts[net.label].front.points]
 
 
 def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["points"],
@@ -240,7 +230,7 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
             t = time.perf_counter()
             for n in range(max_degree + 1):
                 bar.set_postfix_str(f"passive n={n}")
-                passive.run_degree(n, grid, *_network_inputs(fronts, nets, n))
+                passive.run_degree(n, grid, _network_points(fronts, nets, n))
             stage_s["passive_fronts"] = time.perf_counter() - t
             act, agrid = None, np.zeros(0)
             if active:
@@ -347,7 +337,7 @@ def _checks(lim, alim, gaps, point, bound_J) -> dict:
     points (against ``bound_J`` where given)."""
     nest = {f"{a.degree}->{b.degree}": G.nested(a.pairs, b.pairs) for a, b in zip(lim, lim[1:])}
     below = {g.network.label: list(g.below) for g in gaps}
-    curve = PassiveCurve(pareto_problem(None, point))
+    curve = PassiveCurve(pareto_problem(None, point), n_grid=161)
     diffs = []
     for p in lim[0].points if lim else ():
         ref = curve.dtl_at(p.eps_BA if p.eps_BA is not None else p.ba * (1 + 1e-12))
