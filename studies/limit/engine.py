@@ -7,9 +7,9 @@ Order of a run (the chains are :class:`~studies.limit.chain.Chain`):
 
 1. the passive anchors of every degree, degree by degree (each warm-started from the one below);
 2. the shared BA grid: a pilot sweep at the largest degree from its least-DTL anchor, then
-   ``points`` BA bounds equally spaced in arc length along it (:func:`studies.pareto.eps_grid`),
-   one moved onto BA_pas (the Table 2 point), spanning the least BA of the largest degree to the
-   largest BA of any degree's least-DTL anchor;
+   ``points`` BA bounds equally spaced in arc length along it (:func:`studies.pareto.eps_grid`; DTL
+   capped at the hypervolume reference), one moved onto BA_pas (the Table 2 point), spanning the
+   least BA of the largest degree to the largest BA of any degree's least-DTL anchor;
 3. the network fronts on that grid (:func:`studies.pareto.network_front`: its anchors, then the
    grid's BA bounds between them), so that a network and the limit share their eps values;
 4. the passive fronts, degree by degree, each point started from the front below at the same eps, then
@@ -89,20 +89,23 @@ def _validate(max_degree, points, starts, anchor_starts, max_iter, per_degree):
             raise InputError(f"{name} must be an integer >= {low}, got {v!r}")
 
 
-def _grid(chain: Chain, top: int, points: int, ba_pas: float, lows=None) -> np.ndarray:
-    """The shared BA grid: ``points`` bounds in arc length along a pilot sweep of degree ``top``."""
+def _grid(chain: Chain, top: int, points: int, base) -> np.ndarray:
+    """The shared BA grid: ``points`` bounds in arc length along a pilot sweep of degree ``top``, the
+    pilot's DTL capped at the hypervolume reference (REFERENCE_POINT[1] DTL_pas): the steep
+    least-BA end, where DTL rises far above that, would otherwise take most of the points from the
+    part of the front that networks reach and the hypervolume measures."""
     spans = [s for n in range(top + 1) if (s := chain.range(n)) is not None]
     if not spans:
         raise InputError("no degree has a feasible admittance (SWS <= SWS_pas is met by none)")
     lo, hi = min(s[0] for s in spans), max(s[1] for s in spans)
-    pilot = [float(e) for e in np.linspace(lo, hi, max(6, points // 3) + 2)[1:-1]]
+    pilot = [float(e) for e in np.linspace(lo, hi, max(4, points // 3) + 2)[1:-1]]
     chain.sweep(top, pilot, "pilot")
     pts = [(r.ba, r.dtl) for e in pilot if (r := chain.best_at(top, e)) is not None]
     pts += [(r.ba, r.dtl) for n in range(top + 1) for obj in ("BA", "DTL") if (r := chain.best_anchor(n, obj))]
     P = np.array(pts)
     P = P[nondominated(P)]
     P = P[(P[:, 0] >= lo) & (P[:, 0] <= hi)]
-    grid = eps_grid(P[:, 0], P[:, 1], points, snap_to=ba_pas)
+    grid = eps_grid(P[:, 0], np.minimum(P[:, 1], REFERENCE_POINT[1] * base["DTL"]), points, snap_to=base["BA"])
     grid[0], grid[-1] = lo, hi
     return np.unique(grid)
 
@@ -220,7 +223,7 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
             for n in range(max_degree + 1):
                 bar.set_postfix_str(f"anchors n={n}")
                 passive.anchors(n)
-            grid = _grid(passive, max_degree, points, base["BA"])
+            grid = _grid(passive, max_degree, points, base)
             stage_s["anchors_and_grid"] = time.perf_counter() - t
             t = time.perf_counter()
             bar.set_postfix_str("network fronts")

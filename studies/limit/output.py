@@ -84,6 +84,10 @@ def write_csv(path, r: LimitResult) -> Path:
     return path
 
 
+#: the fronts figure's DTL axis ends at this multiple of DTL_pas (the least-BA ends rise far above)
+DTL_AXIS = 1.3
+
+
 def plot_fronts(path, r: LimitResult) -> Path:
     """The limit fronts as lines, the network fronts as markers, Z0 and Z0* marked."""
     import matplotlib  # heavy: only when a figure is drawn
@@ -100,12 +104,18 @@ def plot_fronts(path, r: LimitResult) -> Path:
             ax.plot([p.ba for p in f.points], [p.dtl for p in f.points], "--" if f.active else "-",
                     color=colour(f.degree), lw=1.8 if not f.active else 1.2,
                     label=f"limit n = {f.degree}{' active' if f.active else ''} (HV {f.hypervolume:.4f})")
-    markers = "osD^v<>ph*"
-    for k, g in enumerate(r.networks):
-        if g.front.points:
-            ax.plot([p.ba for p in g.front.points], [p.dtl for p in g.front.points], markers[k % len(markers)],
-                    ms=4.5, mfc="none", color=colour(min(g.network.reactive, n_max)),
+    nine = [g for g in r.networks if g.network.source == "paper"]
+    for g in r.networks:
+        if g.front.points and g.network.source != "paper":
+            wide = g.network.box == "wide"
+            ax.plot([p.ba for p in g.front.points], [p.dtl for p in g.front.points], "o" if wide else "s", ms=5,
+                    mfc=colour(min(g.network.reactive, n_max)) if wide else "none",
+                    color=colour(min(g.network.reactive, n_max)),
                     label=f"{g.network.name} [{g.network.box}], K = {g.network.reactive}")
+    shown = [g for g in nine if g.front.points]
+    for k, g in enumerate(shown):
+        ax.plot([p.ba for p in g.front.points], [p.dtl for p in g.front.points], "x", ms=5, color="0.45",
+                label=f"the paper's nine, K = 4 ({', '.join(x.network.name for x in shown)})" if k == 0 else None)
     b = r.baseline_rms
     ax.plot(b["BA"], b["DTL"], "ks", ms=8, mfc="w", label="Z0 (baseline damper)")
     z = r.z0_star
@@ -113,10 +123,13 @@ def plot_fronts(path, r: LimitResult) -> Path:
         ax.plot(z["rms"]["BA"], z["rms"]["DTL"], "k*", ms=13,
                 label=f"Z0* (best damper, c = {z['damping_Ns_per_m']:.0f} N s/m)")
     ax.axvline(b["BA"], color="0.6", ls=":", lw=1)
+    low = min([p.dtl for f in r.fronts + r.active for p in f.points] + [b["DTL"]])
+    ax.set_ylim(0.97 * low, DTL_AXIS * b["DTL"])
     ax.set_xlabel("RMS body acceleration BA (m/s$^2$)")
     ax.set_ylabel("RMS dynamic tyre load DTL (N)")
-    ax.set_title(f"Limit fronts of each McMillan degree and network fronts, {r.point.speed_m_s:g} m/s, "
-                 "SWS <= SWS_pas (dotted: BA_pas)", fontsize=10)
+    ax.set_title(f"Limit fronts of each McMillan degree (lines; markers: networks, filled wide box, open paper "
+                 f"box), {r.point.speed_m_s:g} m/s, SWS <= SWS_pas\n(dotted: BA_pas; DTL axis cut at "
+                 f"{DTL_AXIS:g} DTL_pas)", fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7, ncol=2, loc="upper right")
     fig.tight_layout()
@@ -136,11 +149,16 @@ def plot_gaps(path, r: LimitResult) -> Path:
     fig, ax = plt.subplots(figsize=(9, 5.5))
     markers = "osD^v<>ph*"
     cmap = plt.get_cmap("tab10")
-    for k, g in enumerate(r.networks):
+    k = 0
+    for g in r.networks:
         pts = [(p.dtl, 100 * gap) for p, gap in zip(g.front.points, g.gaps) if gap is not None]
-        if pts:
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], "-" + markers[k % len(markers)], ms=4, lw=1,
-                    color=cmap(k % 10), label=f"{g.network.name} [{g.network.box}], K = {g.network.reactive}")
+        if not pts:
+            continue
+        nine = g.network.source == "paper"
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], ("--x" if nine else "-" + markers[k % len(markers)]),
+                ms=4, lw=0.8 if nine else 1.2, color="0.6" if nine else cmap(k % 10),
+                label=f"{g.network.name} [{g.network.box}], K = {g.network.reactive}")
+        k += 0 if nine else 1
     ax.axhline(0.0, color="k", lw=1)
     ax.set_xlabel("RMS dynamic tyre load DTL (N)")
     ax.set_ylabel("BA above the limit front of degree K at equal DTL (%)")

@@ -21,7 +21,7 @@ REACH_RTOL = 1e-3
 #: the study report's budgets (``hmdv study``; quick: at most ~35 s on 2 idle cores): keyword arguments of
 #: :func:`studies.limit.run_limit`
 STUDY = {"quick": dict(max_degree=2, points=8, starts=1, anchor_starts=2, active=False,
-                       network_settings={"n_starts": 1, "anchor_starts": 4}),
+                       network_settings={"n_starts": 0, "anchor_starts": 3}),
          "full": dict(max_degree=6, points=30, starts=2, anchor_starts=4, active=True, per_degree=2)}
 
 __all__ = ["DEFAULTS", "NETWORK_SETTINGS", "REACH_RTOL", "REFINE_ROUNDS", "REPAIR_RTOL", "RTOL", "STUDY"]
