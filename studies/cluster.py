@@ -59,16 +59,6 @@ class TaskRunner:
         self._client = Client(self._cluster if self._cluster is not None else self.scheduler)
         self.startup_s = time.perf_counter() - t0
 
-    def client(self):
-        """The ``distributed.Client`` (connecting on first use), or None for ``"sync"``: for code that
-        submits its own futures (:func:`studies.pareto.network_front`)."""
-        if self.scheduler == "sync":
-            return None
-        if self._client is None:
-            self._connect()
-        self.used = True
-        return self._client
-
     def completed(self, fn, calls):
         """Yield ``fn(*args)`` for each ``args`` in ``calls``, as each finishes (any order)."""
         calls = list(calls)
@@ -100,6 +90,16 @@ class TaskRunner:
         if self._cluster is not None:
             self._cluster.close(timeout=timeout_s) if timeout_s else self._cluster.close()
         self._client = self._cluster = None
+
+    def client(self):
+        """The ``distributed.Client`` (connecting on first use), or None for ``"sync"``: for code that
+        submits its own futures (:func:`studies.pareto.network_front`)."""
+        if self.scheduler == "sync":
+            return None
+        if self._client is None:
+            self._connect()
+        self.used = True
+        return self._client
 
     def __enter__(self):
         return self

@@ -14,17 +14,14 @@ from .records import RunRecord
 
 
 class JsonlStore:
-    """Typed results in ``path``, one per line, keyed by their ``key()``; ``kind`` has ``from_dict``.
-
-    ``path=None`` keeps them in memory only (a run without an output folder: no resume).
-    """
+    """Typed results in ``path``, one per line, keyed by their ``key()``; ``kind`` has ``from_dict``."""
 
     kind: type = RunRecord
 
     def __init__(self, path):
-        self.path = None if path is None else Path(path)
+        self.path = Path(path)
         self.records: dict[tuple, object] = {}
-        if self.path is not None and self.path.exists():
+        if self.path.exists():
             for line in self.path.read_text().splitlines():
                 if not line.strip():
                     continue
@@ -44,11 +41,10 @@ class JsonlStore:
         """Append ``rec`` unless its key is stored already; True if it was written."""
         if rec.key() in self.records:
             return False
-        if self.path is not None:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            with self.path.open("a") as fh:
-                fh.write(dumps(rec, indent=None) + "\n")
-                fh.flush()
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with self.path.open("a") as fh:
+            fh.write(dumps(rec, indent=None) + "\n")
+            fh.flush()
         self.records[rec.key()] = rec
         return True
 

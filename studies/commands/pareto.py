@@ -10,9 +10,9 @@ from formulations.paper.presets import PRESETS
 from formulations.problems.pareto import pareto_problem
 from studies import limit as L
 from studies import pareto as P
-from studies.bound.compare import load_atlas
 from studies.options import (UsageError, add_network_args, add_operating_point_args, add_scheduler_arg, emit,
-                             int_at_least, network_from, operating_point_from, parse_list)
+                             int_at_least,
+                             network_from, operating_point_from, parse_list)
 
 
 def register(sub):
@@ -29,10 +29,25 @@ def register(sub):
                        help="the limit fronts: for each McMillan degree n the front of the best positive-real "
                             "admittance of degree n (no passive network of n reactive elements lies below it), "
                             "with the best atlas networks and the paper's nine beside them and their gaps "
-                            "(writes OUT/limit.*, checkpointed in OUT/limit.jsonl: a rerun resumes)")
+                            "(writes OUT/limit.*, checkpointed in OUT/limit.jsonl: a rerun resumes; --starts "
+                            "are then random starts per point and branch)")
     d = P.DEFAULTS
     p.add_argument("--points", type=int_at_least(2), default=d["points"], metavar="N",
                    help=f"eps values per front (default {d['points']})")
+    add_operating_point_args(p)
+    p.add_argument("--starts", type=int_at_least(0), default=d["n_starts"], metavar="K",
+                   help=f"multi-start IPOPT solves per point (default {d['n_starts']})")
+    p.add_argument("--seed", type=int_at_least(0), default=d["seed"], metavar="S",
+                   help=f"seed of the Sobol starts and of NSGA-II (default {d['seed']})")
+    p.add_argument("--peer", action="store_true",
+                   help="also run pymoo NSGA-II (population = --points) on the same problem and compare hypervolumes")
+    p.add_argument("--peer-evals", type=int_at_least(1), default=None, metavar="N",
+                   help="NSGA-II evaluations (default: 10 x the evaluations the IPOPT front used)")
+    add_scheduler_arg(p)
+    p.add_argument("--out", default="results/pareto", metavar="DIR", help="output directory (default results/pareto)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars on stderr")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
     lim = p.add_argument_group("limit fronts (with --limit)")
     lim.add_argument("--max-degree", type=int_at_least(0), default=None, metavar="N",
                      help=f"largest McMillan degree (default {L.DEFAULTS['max_degree']}; "
@@ -49,21 +64,6 @@ def register(sub):
     lim.add_argument("--atlas", default=None, metavar="PAPER_JSON[,WIDE_JSON]",
                      help="atlas.json files (hmdv atlas --out DIR [--box wide]) whose best networks are fronted; "
                           "default: the shipped best networks of the atlas at 20 m/s")
-    add_operating_point_args(p)
-    p.add_argument("--starts", type=int_at_least(0), default=None, metavar="K",
-                   help=f"multi-start IPOPT solves per point (default {d['n_starts']}; with --limit random starts "
-                        f"per point and branch, default {L.DEFAULTS['starts']})")
-    p.add_argument("--seed", type=int_at_least(0), default=d["seed"], metavar="S",
-                   help=f"seed of the Sobol starts and of NSGA-II (default {d['seed']})")
-    p.add_argument("--peer", action="store_true",
-                   help="also run pymoo NSGA-II (population = --points) on the same problem and compare hypervolumes")
-    p.add_argument("--peer-evals", type=int_at_least(1), default=None, metavar="N",
-                   help="NSGA-II evaluations (default: 10 x the evaluations the IPOPT front used)")
-    add_scheduler_arg(p)
-    p.add_argument("--out", default="results/pareto", metavar="DIR", help="output directory (default results/pareto)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bars on stderr")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)
 
 
 def _stem(args) -> str:
@@ -83,8 +83,6 @@ def run(args):
     given = [k for k in LIMIT_ONLY if getattr(args, k) not in (None, False)]
     if given:
         raise UsageError(f"--{given[0].replace('_', '-')} needs --limit")
-    if args.starts is None:
-        args.starts = P.DEFAULTS["n_starts"]
     if args.peer and (args.passive or args.all):
         raise UsageError("--peer needs --network or --netlist")
     if args.network and args.network not in PRESETS:
@@ -155,13 +153,12 @@ def run_limit(args):
     """``hmdv pareto --limit``: :func:`studies.limit.run_limit` and its files."""
     if args.peer:
         raise UsageError("--peer needs --network or --netlist")
-    atlas = [load_atlas(a) for a in parse_list(args.atlas, what="atlas file")] if args.atlas else None
+    atlas = parse_list(args.atlas, what="atlas file") if args.atlas else None
     degree = args.max_degree if args.max_degree is not None else \
         L.DEFAULTS["full_degree" if args.full else "max_degree"]
     r = L.run_limit(max_degree=degree, points=args.points, point=operating_point_from(args), active=args.active,
                     scheduler=args.scheduler, out_dir=args.out, progress=not args.no_progress, seed=args.seed,
-                    starts=L.DEFAULTS["starts"] if args.starts is None else args.starts,
-                    anchor_starts=args.anchor_starts, atlas=atlas, per_degree=args.per_degree)
+                    starts=args.starts, anchor_starts=args.anchor_starts, atlas=atlas, per_degree=args.per_degree)
     emit(args, {**r.summary(), "checks": r.checks, "wall_s": r.wall_s,
                 "files": {k: f"{args.out}/{v}" for k, v in L.FILES.items()}},
          L.markdown(r) + f"\n\nwritten to {args.out}/: {', '.join(L.FILES.values())}")

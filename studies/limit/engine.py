@@ -49,7 +49,7 @@ from .networks import NetworkStore, best_networks, network_fronts
 from .result import LimitFront, LimitPoint, LimitResult, NetworkGap
 from .settings import DEFAULTS, NETWORK_SETTINGS, RTOL
 from .solve import MAX_ITER, judge, solve_start
-from .store import LimitStore, VerdictRecord, VerdictStore
+from .store import LimitStore, VerdictRecord, VerdictStore, open_store
 
 DEFAULT_OUT = "results/pareto"
 
@@ -208,9 +208,9 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
                 "active": bool(active), "per_degree": int(per_degree), "networks": bool(networks),
                 "network_settings": {**NETWORK_SETTINGS, **(network_settings or {}), "seed": int(seed)}}
     out = Path(out_dir) if out_dir is not None else None
-    store = LimitStore(None if out is None else out / "limit.jsonl")
-    vstore = VerdictStore(None if out is None else out / "verdicts.jsonl")
-    nstore = NetworkStore(None if out is None else out / "networks.jsonl")
+    store = open_store(LimitStore, None if out is None else out / "limit.jsonl")
+    vstore = open_store(VerdictStore, None if out is None else out / "verdicts.jsonl")
+    nstore = open_store(NetworkStore, None if out is None else out / "networks.jsonl")
     base = pareto_problem(None, point).baseline()
     z0 = best_damper(point)
     stage_s = {}

@@ -18,6 +18,17 @@ class LimitStore(JsonlStore):
     kind = LimitSolve
 
 
+def open_store(kind: type, path):
+    """A ``kind`` store (a :class:`~studies.store.JsonlStore`) on ``path``, or, with ``path=None``, one
+    kept in memory only (a run without an output folder: no resume)."""
+    if path is not None:
+        return kind(path)
+    store = kind.__new__(kind)
+    store.path, store.records = None, {}
+    store.add = lambda rec: store.records.setdefault(rec.key(), rec) is rec
+    return store
+
+
 @dataclass(frozen=True)
 class VerdictRecord:
     """The admittance of a front point (``num``, ``den``, ``degree``) and the project's verdict on it."""
@@ -44,4 +55,4 @@ class VerdictStore(JsonlStore):
     kind = VerdictRecord
 
 
-__all__ = ["LimitStore", "VerdictRecord", "VerdictStore"]
+__all__ = ["LimitStore", "VerdictRecord", "VerdictStore", "open_store"]
