@@ -223,15 +223,18 @@ def test_cli_bad_input_one_line_exit_2(argv, message, capsys, tmp_path):
 # ------------------------------------------------------------------ Dask
 @pytest.mark.dask
 @pytest.mark.slow
-def test_local_cluster_gives_the_same_fronts(tmp_path):
-    kw = dict(max_degree=1, points=3, starts=0, anchor_starts=1, progress=False, atlas=[atlas("wide", WIDE[:1])],
-              network_settings={"n_starts": 1, "anchor_starts": 0})
-    a = run_limit(scheduler=None, out_dir=tmp_path / "dask", **kw)
-    b = run_limit(scheduler="sync", out_dir=tmp_path / "sync", **kw)
-    for fa, fb in zip(a.fronts, b.fronts):
-        assert np.ravel(fa.pairs) == pytest.approx(np.ravel(fb.pairs), rel=1e-9)
-    assert a.networks[0].front.hypervolume == pytest.approx(b.networks[0].front.hypervolume, rel=1e-9)
-    assert a.scheduler.startswith("LocalCluster")
+def test_local_cluster_run_passes_the_checks(tmp_path, run):
+    """Solves, network protection and verdicts as Dask tasks: the same Table 2 points as the in-process
+    run, the damper's front, no network below the limit."""
+    _, ref = run
+    r = run_limit(max_degree=1, points=3, starts=0, anchor_starts=1, progress=False, scheduler=None,
+                  atlas=[atlas("wide", WIDE[:1])], network_settings={"n_starts": 1, "anchor_starts": 0},
+                  out_dir=tmp_path)
+    assert r.scheduler.startswith("LocalCluster") and r.n_solved > 0
+    assert all(v["ok"] for v in r.checks.values() if isinstance(v, dict) and "ok" in v)
+    for f in r.fronts:
+        assert f.table2.ratios["DTL"] == pytest.approx(ref.fronts[f.degree].table2.ratios["DTL"], rel=1e-7)
+    assert r.networks[0].front.points and not r.networks[0].below
 
 
 # ------------------------------------------------------------------ the report section

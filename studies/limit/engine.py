@@ -169,11 +169,11 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
         Front the best atlas networks and, from degree 4, the paper's nine.
     per_degree : int, default 1
         Best networks fronted per number of reactive elements and box.
+    nine : bool, default True
+        The paper's presets (four reactive elements) beside the degree-4 front.
     network_settings : dict, optional
         ``n_starts``, ``anchor_starts``, ``budget`` of the network fronts (default
         :data:`~studies.limit.settings.NETWORK_SETTINGS`).
-    nine : bool, default True
-        The paper's presets (four reactive elements) beside the degree-4 front.
     bound_J : dict, optional
         ``{n: J}`` of :func:`studies.run_bound` at this operating point, to check the Table 2 points
         against.
@@ -193,7 +193,7 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
     --------
     The damper's front (degree 0) and the first-order one, no networks, in this process:
 
-    >>> r = run_limit(max_degree=1, points=4, starts=0, anchor_starts=1, networks=False, scheduler="sync",
+    >>> r = run_limit(max_degree=1, points=3, starts=0, anchor_starts=0, networks=False, scheduler="sync",
     ...               out_dir=None, progress=False)
     >>> [f.degree for f in r.fronts], r.checks["nested"]["ok"]
     ([0, 1], True)

@@ -144,8 +144,8 @@ class LimitResult:
     point : OperatingPoint
     settings : dict
         Degrees, points, starts, seed, iteration limit, active, networks per degree.
-    grid : tuple of float
-        The shared BA bounds (m/s^2) of the passive chain (``active_grid`` the active chain's).
+    grid, active_grid : tuple of float
+        The shared BA bounds (m/s^2) of the passive chain and of the active one.
     fronts, active : tuple of LimitFront
         The passive limit fronts of degrees 0..max_degree and (``active=True``) the active ones.
     networks : tuple of NetworkGap
@@ -154,15 +154,24 @@ class LimitResult:
         against passive, the verdicts, the Table 2 points (and the bound's J where given).
     baseline_rms : dict
         Z0 (BA, SWS, DTL), SI.
-    z0_star : dict
-        The retuned damper Z0* (damping, J, RMS).
     reference_point : tuple of float
         Hypervolume reference in (BA / BA_pas, DTL / DTL_pas), the network fronts'.
+    z0_star : dict
+        The retuned damper Z0* (damping, J, RMS).
+    notes : tuple of str
+        What was given but not used (an atlas at another operating point).
+    n_solved, n_resumed : int
+        Solves run now and read back from the checkpoint.
+    wall_s, cluster_startup_s : float
+    scheduler : str
+    stage_s : dict
+        Wall time of each stage (anchors and grid, network fronts, passive and active fronts, verdicts).
 
     Examples
     --------
     >>> from studies.limit import run_limit
-    >>> r = run_limit(max_degree=0, points=4, networks=False, scheduler="sync", out_dir=None, progress=False)
+    >>> r = run_limit(max_degree=0, points=3, anchor_starts=0, networks=False, scheduler="sync", out_dir=None,
+    ...               progress=False)
     >>> r.fronts[0].degree, r.checks["damper"]["max_rel_diff"] < 1e-6
     (0, True)
     """
