@@ -180,6 +180,16 @@ class TaskRunner:
             self._cluster.close(timeout=timeout_s) if timeout_s else self._cluster.close()
         self._client = self._cluster = None
 
+    def client(self):
+        """The ``distributed.Client`` (connecting on first use), or None for ``"sync"``: for code that
+        submits its own futures (:func:`studies.pareto.network_front`)."""
+        if self.scheduler == "sync":
+            return None
+        if self._client is None:
+            self._connect()
+        self.used = True
+        return self._client
+
     def __enter__(self):
         return self
 

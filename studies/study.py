@@ -44,6 +44,8 @@ from .budget import Budget
 from .cluster import SharedCluster
 from .cpu import cpu_seconds
 from .files import FileProblem, read_json, write_text
+from .limit import STUDY as LIMIT
+from .limit import run_limit
 from .motor import run_motor
 from .motor.reuse import study_reuse
 from .options import dumps, jsonable
@@ -81,6 +83,15 @@ def _pareto_text(b: dict) -> str:
             f"{b['anchor_starts']} per anchor")
 
 
+def _limit_text(b: dict) -> str:
+    nets = b.get("network_settings") or {}
+    return (f"degrees 0..{b['max_degree']}, {b['points']} points per front, {b['starts']} random start"
+            f"{'s' if b['starts'] != 1 else ''} per point and branch, {b['anchor_starts']} per anchor"
+            + (", the active fronts too" if b["active"] else "")
+            + (f", {b['per_degree']} best atlas networks per degree and box" if "per_degree" in b else "")
+            + (f"; network fronts with {nets['n_starts']} protecting starts per point" if nets else ""))
+
+
 def _motor_text(b: dict) -> str:
     pts = {"study": "3 motors (k_t k_e 0.98 and 1000 ideal, 1000 with 1 ohm and 10 mH)",
            "quick": "the 5-point grid", "full": "the 13-point grid"}[b["grid"]]
@@ -111,6 +122,7 @@ BUDGETS = {
                               + (f"at {', '.join(f'{v:g}' for v in b['speeds'])} m/s" if b["speeds"]
                                  else "at the study's speed"),
                     alone="hmdv bound --max-degree 6 --speed 10,20,30"),
+    "limit": Budget(LIMIT["quick"], LIMIT["full"], _limit_text, alone="hmdv pareto --limit --full --active"),
     "motor": Budget({"grid": "study", "starts": 2, "boxes": ["paper"], "bound_starts": 8, "atlas_with_coil": False},
                     {"grid": "full", "starts": 16, "boxes": ["paper", "wide"], "bound_starts": 16,
                      "atlas_with_coil": True},
@@ -275,6 +287,20 @@ def section_synthesis(s: Study) -> dict:
     return {"runs": [bound_circuits(r) for r in runs]}
 
 
+def section_limit(s: Study) -> dict:
+    """The limit fronts (:mod:`studies.limit`) beside the atlas section's best networks, their Table 2
+    points checked against the bound section's J."""
+    d = s.out / "limit"
+    atlas = [a for a in (s.results.get("atlas") or {}).values() if isinstance(a, dict) and "networks" in a]
+    runs = [r for r in (s.results.get("bound") or {}).get("runs", [])
+            if OperatingPoint.from_dict(r["operating_point"]).key() == s.point.key()]
+    bound_J = {b["n"]: b["J"] for b in runs[0]["degrees"] if b["J"] is not None} if runs else None
+    r = run_limit(point=s.point, out_dir=d, progress=s.progress, atlas=atlas or None, bound_J=bound_J,
+                  scheduler=s.scheduler, **s.settings)
+    return _relative({**jsonable(r), "files": {"png": [str(d / "limit_fronts.png"), str(d / "limit_gaps.png")],
+                                               "md": str(d / "limit.md")}}, s.out)
+
+
 def section_motor(s: Study) -> dict:
     """The motor study (:mod:`studies.motor`) on the budget's grid; at the grid point that is the study's own
     operating point it reads the atlas, bound and Table 2 sections' results instead of solving again."""
@@ -298,6 +324,7 @@ SECTIONS = (
     ("atlas", section_atlas),
     ("bound", section_bound),
     ("synthesis", section_synthesis),
+    ("limit", section_limit),
     ("motor", section_motor),
 )
 SECTION_NAMES = tuple(name for name, _ in SECTIONS)

@@ -287,3 +287,18 @@ def test_dissipation_and_minimum_phase():
     assert not y.minimum_phase and y.zeros[0].real == pytest.approx(FREQUENCY_SCALE_RAD_S * (0.5 / 0.3 - 1))
     with pytest.raises(InputError):
         q.dissipation([1.0, 0.5, -0.3])
+
+
+def test_a_coefficient_that_cancels_to_rounding_is_zero():
+    """Y = D s/(s + a) from the state space A = -a, B = 1, C = -D a, D: in floating point the constant
+    D a + (-D a) comes out -1.1e-13 for these values, which would make Y fail the exact positive-real
+    test; the edge of the form is Re Y(0) = 0, positive real but not strictly."""
+    from formulations.bound.admittance import OptimalAdmittance
+
+    a, D = 4.6474252405654966, 196.42524165812804
+    raw = np.poly(np.array([[-a]]))[-1] * D + (np.poly(np.array([[-a + D * a]]))[-1] - np.poly(np.array([[-a]]))[-1])
+    assert raw < 0.0  # the rounding the transfer function must not keep
+    y = OptimalAdmittance.from_state_space(np.array([[-a]]), np.array([[1.0]]), np.array([[-D * a]]), D)
+    assert y.num == (D, 0.0) and y.den == (1.0, a)
+    v = y.verdict()
+    assert v.positive_real and "not strictly" in v.reason

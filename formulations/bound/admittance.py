@@ -60,12 +60,22 @@ def minimal_realisation(A, B, C, tol: float = MINIMAL_TOL):
     return Q.T @ A @ Q, Q.T @ B, C @ Q
 
 
+#: a coefficient within this many units of rounding of its terms is taken as exactly zero
+CANCEL_ULPS = 16
+
+
 def _transfer(A, B, C, D, b):
     """(num, den) of ``C (sI - A)^-1 B + D + b s``, descending powers, den monic."""
     den = np.poly(A) if A.shape[0] else np.array([1.0])
     den = np.real(den)
-    strict = np.real(np.poly(A - B @ C))[1:] - den[1:] if A.shape[0] else np.zeros(0)
+    closed = np.real(np.poly(A - B @ C))[1:] if A.shape[0] else np.zeros(0)
+    strict = closed - den[1:]
     num = D * den + np.concatenate([[0.0], strict])
+    # a coefficient that cancels to within the rounding of its terms is zero: at the edge of the form
+    # (Re Y(0) = 0, say) the difference is 1e-16 of the terms with either sign, and its sign decides
+    # the positive-real verdict
+    size = np.abs(D * den) + np.concatenate([[0.0], np.abs(closed) + np.abs(den[1:])])
+    num = np.where(np.abs(num) <= CANCEL_ULPS * np.finfo(float).eps * size, 0.0, num)
     if b:
         num = np.concatenate([b * den, [0.0]]) + np.concatenate([[0.0], num])
     return _trim(num), den

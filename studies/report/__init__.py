@@ -12,6 +12,7 @@ from .atlas import atlas_section
 from .bound import bound_section
 from .common import with_budget
 from .conclusions import conclusions
+from .limit import limit_section
 from .motor import motor_section
 from .sections import bench_section, calibration, generic, misprints, passivity, table2_section
 from .synthesis import synthesis_section
@@ -43,6 +44,7 @@ def render(results: dict, full: bool) -> str:
         ("atlas", atlas_section(results.get("atlas"))),
         ("bound", bound_section(results.get("bound"))),
         ("synthesis", synthesis_section(results.get("synthesis"))),
+        ("limit", limit_section(results.get("limit"))),
         ("motor", motor_section(results.get("motor"))),
     )
     parts = [_intro(results, full)] + [with_budget(text, results.get(name)) for name, text in sections] + [
