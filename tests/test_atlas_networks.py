@@ -270,7 +270,7 @@ def test_max_reactive_prefixes(k):
     assert all(n.n_L + n.n_C <= k for n in nets)
 
 
-@pytest.mark.parametrize("bad", [-1, 5, 2.0, True, "3", [3]])
+@pytest.mark.parametrize("bad", [-1, 6, 2.0, True, "3", [3]])
 def test_max_reactive_out_of_range(bad):
     with pytest.raises(InputError, match="max_reactive"):
         enumerate_networks(bad)
@@ -435,7 +435,7 @@ def test_canonical_name_rejects(text, match):
 
 def test_to_dict_keys():
     d = NETWORKS[0].to_dict()
-    assert set(d) == {"name", "netlist", "n_L", "n_C", "series_parallel", "irreducible", "paper_name"}
+    assert set(d) == {"name", "netlist", "n_L", "n_C", "series_parallel", "irreducible", "paper_name", "n_R"}
     assert isinstance(NETWORKS[0], AtlasNetwork)
 
 

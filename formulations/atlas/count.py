@@ -9,9 +9,15 @@ functions and X = r + l + c,
 
 where MSET(f) = exp(sum_k f(x^k) / k) is the Euler transform. Irreducible networks (no two
 same-kind elements in one group) take each kind of single element at most once per group:
-S_irr = (1 + r)(1 + l)(1 + c) MSET(P_irr) - 1 - X - P_irr, and the dual. Bridges of five
-single elements are counted by Burnside's lemma over the four bridge symmetries, whose
-cycle index on the five positions is (x1^5 + 3 x1 x2^2) / 4.
+S_irr = (1 + r)(1 + l)(1 + c) MSET(P_irr) - 1 - X - P_irr, and the dual. A bridge has five
+arms on the positions a-c, a-d, c-b, d-b, c-d; its four symmetries (swap c, d; swap a, b;
+both) have the cycle index (x1^5 + 3 x1 x2^2) / 4 on the positions, so by Burnside's lemma
+the bridges whose arms are counted by A number B = (A^5 + 3 A A(x^2)^2) / 4. With bridges as
+blocks of series and parallel groups and any network as an arm,
+
+    S = MSET(X + P + B) - 1 - (X + P + B),   P = the dual,   B = bridges of A = X + S + P + B,
+
+which for up to six elements counts every two-terminal network (:mod:`.enumerate`).
 """
 from __future__ import annotations
 
@@ -112,6 +118,66 @@ def irreducible_counts(max_elements: int) -> dict[tuple[int, int, int], int]:
 
     s, p = _fixed_point(step, max_elements)
     return _integral(_add(X, s, p))
+
+
+def _squared(f: Poly, top: int) -> Poly:
+    """f(x^2): every monomial's exponents doubled."""
+    return {tuple(2 * p for p in m): x for m, x in f.items() if 2 * sum(m) <= top}
+
+
+def _bridges(arms: Poly, top: int) -> Poly:
+    """Bridges whose five arms are counted by ``arms``: Burnside over the bridge symmetries,
+    (A^5 + 3 A A(x^2)^2) / 4."""
+    fifth = ONE
+    for _ in range(5):
+        fifth = _mul(fifth, arms, top)
+    sq = _squared(arms, top)
+    cycles = _mul(arms, _mul(sq, sq, top), top)
+    return _add(_scale(fifth, Fraction(1, 4)), _scale(cycles, Fraction(3, 4)))
+
+
+def _with_bridges(max_elements: int, irreducible: bool) -> tuple[Poly, Poly, Poly]:
+    """(S, P, B): series, parallel and bridge-rooted networks, bridges anywhere (arms: any network)."""
+    singles = _add(ONE, X, {(1, 1, 0): 1, (1, 0, 1): 1, (0, 1, 1): 1, (1, 1, 1): 1})
+    s, p, b = {}, {}, {}
+    for _ in range(max_elements + 1):  # each round fixes one more degree
+        def groups(other):
+            if irreducible:   # each kind of single element at most once per group
+                blocks = _add(other, b)
+                return _add(_mul(singles, _mset(blocks, max_elements), max_elements), _scale(ONE, -1),
+                            _scale(X, -1), _scale(blocks, -1))
+            blocks = _add(X, other, b)
+            return _add(_mset(blocks, max_elements), _scale(ONE, -1), _scale(blocks, -1))
+
+        s, p, b = groups(p), groups(s), _bridges(_add(X, s, p, b), max_elements)
+    return s, p, b
+
+
+def network_counts(max_elements: int) -> dict[tuple[int, int, int], int]:
+    """Every network (series-parallel, bridges and bridges nested in either) by (n_R, n_L, n_C).
+
+    For up to six elements these are all two-terminal networks (:mod:`formulations.atlas.enumerate`).
+
+    Examples
+    --------
+    >>> network_counts(5)[(1, 2, 2)] - series_parallel_counts(5)[(1, 2, 2)]   # the nine bridges
+    9
+    """
+    s, p, b = _with_bridges(max_elements, irreducible=False)
+    return _integral(_add(X, s, p, b))
+
+
+def irreducible_network_counts(max_elements: int) -> dict[tuple[int, int, int], int]:
+    """Irreducible networks (no two same-kind elements in one series or parallel group), bridges
+    included, by (n_R, n_L, n_C).
+
+    Examples
+    --------
+    >>> irreducible_network_counts(5)[(3, 2, 0)] - irreducible_counts(5)[(3, 2, 0)]   # bridges RRRLL
+    4
+    """
+    s, p, b = _with_bridges(max_elements, irreducible=True)
+    return _integral(_add(X, s, p, b))
 
 
 def _multinomial(counts) -> int:

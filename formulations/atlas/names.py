@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import itertools
 from collections import Counter
+from functools import lru_cache
 
 from formulations.atlas.graph import network_tree
 from formulations.atlas.tree import Node, Tree, canonical, kinds, leaves
@@ -50,6 +51,7 @@ def _wrapped(tree: Tree) -> str:
     return f"({text})" if isinstance(tree, Node) and tree.op != "bridge" else text
 
 
+@lru_cache(maxsize=1 << 16)
 def name(tree: Tree) -> str:
     """The name of a tree of kind leaves, e.g. ``"R | (L1 + C1)"``.
 

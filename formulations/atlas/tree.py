@@ -17,6 +17,7 @@ compare their sorted children in turn.
 """
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import NamedTuple, Union
 
 from formulations.paper.presets import NODE_SYMMETRIES, permute
@@ -33,6 +34,7 @@ class Node(NamedTuple):
 Tree = Union[str, Node]
 
 
+@lru_cache(maxsize=1 << 16)
 def size(tree: Tree) -> int:
     """Number of elements."""
     return 1 if isinstance(tree, str) else sum(size(c) for c in tree.children)
@@ -43,6 +45,7 @@ def leaves(tree: Tree) -> list[str]:
     return [tree] if isinstance(tree, str) else [x for c in tree.children for x in leaves(c)]
 
 
+@lru_cache(maxsize=1 << 16)
 def key(tree: Tree) -> tuple:
     """Sort key of a canonical tree (see the module docstring)."""
     if isinstance(tree, str):
