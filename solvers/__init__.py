@@ -36,6 +36,7 @@ _MODULES = {
     "nomad": "nomad",
     "pymoo-ps": "pymoo_ps",
     "de": "de",
+    "slsqp": "slsqp",
 }
 
 
@@ -49,7 +50,7 @@ class _LazySolvers(Mapping):
     --------
     >>> from solvers import SOLVERS
     >>> sorted(SOLVERS)
-    ['de', 'ipopt', 'multistart', 'nomad', 'pattern', 'pymoo-ps']
+    ['de', 'ipopt', 'multistart', 'nomad', 'pattern', 'pymoo-ps', 'slsqp']
     >>> SOLVERS["pattern"].__module__
     'solvers.pattern'
     """
@@ -77,7 +78,8 @@ def get_solver(name: str):
     ----------
     name : str
         One of :data:`SOLVERS`: ``"ipopt"``, ``"multistart"`` (IPOPT from Sobol starts on
-        Dask), ``"nomad"``, ``"pattern"`` (the paper's Hooke-Jeeves), ``"pymoo-ps"``, ``"de"``.
+        Dask), ``"nomad"``, ``"pattern"`` (the paper's Hooke-Jeeves), ``"pymoo-ps"``, ``"de"``,
+        ``"slsqp"`` (scipy's SQP with CasADi gradients).
 
     Returns
     -------
@@ -96,7 +98,7 @@ def get_solver(name: str):
     >>> get_solver("simplex")
     Traceback (most recent call last):
     ...
-    solvers.errors.SolverInputError: unknown solver 'simplex'; known: ['de', 'ipopt', 'multistart', 'nomad', 'pattern', 'pymoo-ps']
+    solvers.errors.SolverInputError: unknown solver 'simplex'; known: ['de', 'ipopt', 'multistart', 'nomad', 'pattern', 'pymoo-ps', 'slsqp']
     """
     if name not in _MODULES:
         raise SolverInputError(f"unknown solver {name!r}; known: {sorted(_MODULES)}")

@@ -15,7 +15,7 @@ class SolverInputError(ValueError):
     ...     get_solver("newton")
     ... except SolverInputError as exc:
     ...     print(exc)
-    unknown solver 'newton'; known: ['de', 'ipopt', 'multistart', 'nomad', 'pattern', 'pymoo-ps']
+    unknown solver 'newton'; known: ['de', 'ipopt', 'multistart', 'nomad', 'pattern', 'pymoo-ps', 'slsqp']
     """
 
 

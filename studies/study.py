@@ -27,6 +27,8 @@ from . import analyses as an
 from . import bench
 from . import table2 as t2
 from .atlas import run_atlas
+from .atlas.output import plot_elements
+from .atlas.smallest import bound_by_degree, smallest_networks
 from .bound import run_bound
 from .motor import run_motor
 from .options import dumps, jsonable
@@ -37,7 +39,7 @@ from .store import RunStore
 #: the two budgets: bench seeds, front points and the atlas (largest number of reactive elements, starts)
 BENCH_SEEDS = {"quick": 1, "full": 3}
 PARETO_POINTS = {"quick": 12, "full": 30}
-ATLAS = {"quick": {"max_reactive": 3, "starts": 16}, "full": {"max_reactive": 4, "starts": 16}}
+ATLAS = {"quick": {"max_reactive": 3, "starts": 16}, "full": {"max_reactive": 4, "max_resistors": 2, "starts": 16}}
 #: the bound: largest degree, random starts per degree and branch, speeds (None: the study's own)
 BOUND = {"quick": {"max_degree": 3, "starts": 8, "speeds": None},
          "full": {"max_degree": 6, "starts": 16, "speeds": (10.0, 20.0, 30.0)}}
@@ -180,6 +182,21 @@ def section_bound(s: Study) -> dict:
     return _relative({"runs": runs}, s.out)
 
 
+def section_smallest(s: Study) -> dict:
+    """The smallest atlas network of each bound degree, per box, from the atlas and bound sections."""
+    runs = (s.results.get("bound") or {}).get("runs") or []
+    bound = next((r for r in runs if r["operating_point"]["speed_m_s"] == s.point.speed_m_s), None)
+    out = {}
+    for box, atlas in (s.results.get("atlas") or {}).items():
+        if bound is None or not isinstance(atlas, dict) or "networks" not in atlas:
+            continue
+        J = bound_by_degree(bound, OperatingPoint.from_dict(atlas["operating_point"]))
+        png = plot_elements(atlas, s.out / ("atlas" if box == "paper" else f"atlas_{box}") / "atlas_smallest.png", J)
+        out[box] = {"bound_by_degree": J, "settings": atlas["settings"], "files": {"png": str(png)},
+                    "smallest": [x.to_dict() for x in smallest_networks(atlas["networks"], J)]}
+    return _relative(out, s.out)
+
+
 def section_motor(s: Study) -> dict:
     """The motor study (:mod:`studies.motor`): the quick budget runs its small grid with few starts."""
     d = s.out / "motor"
@@ -197,6 +214,7 @@ SECTIONS = (
     ("analyses", section_analyses),
     ("atlas", section_atlas),
     ("bound", section_bound),
+    ("smallest", section_smallest),
     ("motor", section_motor),
 )
 SECTION_NAMES = tuple(name for name, _ in SECTIONS)

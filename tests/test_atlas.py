@@ -148,7 +148,7 @@ def test_wide_box_is_recorded(tmp_path):
     assert r.feasible and r.positive_real
 
 
-@pytest.mark.parametrize("argv", [["--max-reactive", "5", "--list"], ["--box", "huge"], ["--starts", "-1"],
+@pytest.mark.parametrize("argv", [["--max-reactive", "6", "--list"], ["--max-resistors", "4", "--list"], ["--box", "huge"], ["--starts", "-1"],
                                   ["--speed", "0"]])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv):
     with pytest.raises(SystemExit) if argv[0] in ("--starts", "--speed") else _no_raise():
@@ -167,12 +167,14 @@ class _no_raise:
 
 
 def test_the_polished_optimum_is_where_every_start_on_the_accurate_route_ends():
-    """Fast exploration plus one accurate polish against every start on the accurate route: the
-    optima do not move (the full atlas compares all 720 networks; see the README)."""
+    """The mixed explorer on the fast route plus one accurate IPOPT polish against IPOPT from every
+    start on the accurate route: the optima do not move (the full atlas compares all 720 networks; see the README)."""
     net = next(n for n in enumerate_networks(2) if n.name == "R | C1 | C2")
     fast = solve_network(net, POINT, starts=3)
-    accurate = solve_network(net, POINT, starts=3, explore_route="hybrid")
-    assert fast.polished and fast.explore_route == "fast" and fast.n_solves == accurate.n_solves + 1
+    accurate = solve_network(net, POINT, starts=3, explore_route="hybrid", explorer="ipopt")
+    # the mixed explorer solves each corner twice (SLSQP and IPOPT), then polishes
+    assert fast.polished and fast.explore_route == "fast" and fast.n_solves == accurate.n_solves + fast.corners + 1
+    assert fast.explorer == "mixed" and accurate.explorer == "ipopt"
     assert not accurate.polished
     assert fast.feasible and accurate.feasible
     assert fast.J == pytest.approx(accurate.J, rel=1e-6)
@@ -190,3 +192,58 @@ def test_the_report_section_states_what_the_atlas_found():
     assert "2 of 3 networks have a feasible design" in text and "`R | C1` with J = 0.81000" in text
     assert "gains 10.00% of DTL" in text and "1 networks beat Z0*" in text
     assert "gains 1.00% over Z0*" in atlas_conclusion({"paper": atlas(0.891)})
+
+
+# -- atlas II: several resistors, the smallest network of each bound degree -----------------------
+
+def test_two_resistors_are_one_damper(tmp_path):
+    """R1 + R2 and R1 | R2 realise exactly the dampers R does: the same J as Z0*, and flagged reducible."""
+    res = run_atlas(max_reactive=0, max_resistors=2, starts=1, scheduler="sync", out_dir=tmp_path, progress=False,
+                    write=False)
+    r = by_name(res)
+    assert set(r) == {"R", "R1 + R2", "R1 | R2"}
+    for name in r:
+        assert r[name].feasible and math.isclose(r[name].J, res.z0_star.J, rel_tol=1e-4), name
+    assert r["R"].network.irreducible and not r["R1 + R2"].network.irreducible
+    assert res.settings["max_resistors"] == 2 and res.counts()["by_resistors"] == {"1": 1, "2": 2}
+
+
+def test_the_smallest_network_of_each_degree_by_hand():
+    from studies.atlas.smallest import smallest_networks
+
+    def net(name, J, n_R, n_L, n_C, feasible=True):
+        return {"name": name, "netlist": name, "J": J, "feasible": feasible, "values": {"R": 1.0}, "n_R": n_R,
+                "n_L": n_L, "n_C": n_C}
+
+    nets = [net("big", 0.80000, 1, 2, 2), net("two-R", 0.80001, 2, 1, 1), net("one-R", 0.800079, 1, 2, 1),
+            net("small", 0.8100, 1, 0, 1), net("infeasible", 0.5, 1, 0, 1, feasible=False)]
+    out = {x.degree: x for x in smallest_networks(nets, {0: 0.9, 1: 0.81, 2: 0.80, 3: 0.79})}
+    assert set(out) == {1, 2, 3}                                  # degree 0 is the damper itself
+    assert out[1].name == "small" and out[1].attains and out[1].n_elements == 2
+    # within 1e-4 of 0.80: big (5 elements), two-R and one-R (4 elements each): fewest resistors wins
+    assert out[2].name == "one-R" and out[2].attains and out[2].gap == pytest.approx(0.000079 / 0.80, rel=1e-6)
+    # nothing within 1e-4 of 0.79: the closest network and its gap
+    assert not out[3].attains and out[3].name == "big" and out[3].gap == pytest.approx(0.01 / 0.79)
+
+
+def test_a_bound_of_another_operating_point_is_refused(tmp_path, capsys):
+    other = OperatingPoint.at(speed_m_s=10.0)
+    path = tmp_path / "bound.json"
+    path.write_text(json.dumps({"operating_point": other.to_dict(), "degrees": [{"n": 1, "J": 0.8}]}))
+    for bad in (str(path), str(tmp_path / "missing.json")):
+        code = main(["atlas", "--max-reactive", "1", "--bound", bad, "--out", str(tmp_path), "--scheduler", "sync",
+                     "--no-progress"])
+        err = capsys.readouterr().err.strip()
+        assert code == 2 and len(err.splitlines()) == 1 and "bound" in err
+    assert not (tmp_path / "atlas.jsonl").exists()               # refused before any network was solved
+
+
+def test_cli_lists_the_two_resistor_set(capsys):
+    from formulations.atlas.count import network_counts
+
+    assert main(["atlas", "--list", "--max-reactive", "2", "--max-resistors", "2", "--max-elements", "3",
+                 "--json"]) == 0
+    listed = json.loads(capsys.readouterr().out)
+    counts = network_counts(3)
+    assert listed["count"] == sum(v for (r, l, c), v in counts.items() if 1 <= r <= 2 and l + c <= 2)
+    assert {d["n_R"] for d in listed["networks"]} == {1, 2}

@@ -164,7 +164,7 @@ def test_result_to_dict_json_round_trip():
 
 
 def test_registry_lazy_and_independent_of_models():
-    assert set(SOLVERS) == {"pattern", "ipopt", "multistart", "nomad", "pymoo-ps", "de"}
+    assert set(SOLVERS) == {"pattern", "ipopt", "multistart", "nomad", "pymoo-ps", "de", "slsqp"}
     with pytest.raises(SolverInputError):
         get_solver("nope")
     code = ("import sys, solvers; print(sorted(m for m in ('casadi', 'pymoo', 'PyNomad', "
@@ -268,7 +268,8 @@ CASES = [("pattern", "axis_quad", {}), ("pattern", "rosen_disk", {}),
          ("de", "axis_quad", {"budget": 3000}), ("de", "diag_quad", {"budget": 3000}),
          ("de", "rosen_disk", {"budget": 3000}),
          ("nomad", "diag_quad", {"budget": 150}), ("nomad", "rosen_disk", {"budget": 250}),
-         ("ipopt", "axis_quad", {}), ("ipopt", "diag_quad", {}), ("ipopt", "rosen_disk", {})]
+         ("ipopt", "axis_quad", {}), ("ipopt", "diag_quad", {}), ("ipopt", "rosen_disk", {}),
+         ("slsqp", "axis_quad", {}), ("slsqp", "diag_quad", {}), ("slsqp", "rosen_disk", {})]
 
 
 @pytest.mark.parametrize("solver,name,kw", CASES)
@@ -324,6 +325,32 @@ def test_ipopt_recheck_cache_and_counts():
     assert p.counter.snapshot() == (r1.n_evals + r2.n_evals, r1.n_grad_evals + r2.n_grad_evals)
     assert r1.history[-1][0] == r1.info["iter_count"] and r1.options["max_iter"] == 3000
     assert SOLVERS["ipopt"](p, budget=2).status == "Maximum_Iterations_Exceeded"
+    assert pickle.loads(pickle.dumps(p)).transient == {}
+
+
+def sqrt_cas():
+    x = ca.MX.sym("x", 1)
+    return x, ca.sqrt(x[0] - 0.5) + (x[0] - 2) ** 2, None
+
+
+def test_slsqp_no_value_counts_and_limit():
+    # sqrt(x - 0.5) has no value left of 0.5: SLSQP keeps the start, as IPOPT's Invalid_Number_Detected
+    p = FunctionProblem(lambda x: float(np.sqrt(x[0] - 0.5) + (x[0] - 2) ** 2), [0.0], [3.0],
+                        defined=lambda x: x[0] >= 0.5, casadi=sqrt_cas)
+    r = SOLVERS["slsqp"](p, x0=[0.2])
+    assert r.status == "no value at the start" and r.x.tolist() == [0.2] and not r.feasible
+    assert r.n_grad_evals == 0 and r.info["iter_count"] == 0
+    r = SOLVERS["slsqp"](p, x0=[2.5])
+    # f' = 1/(2t) + 2(t^2 - 3/2) = 0 with t = sqrt(x - 1/2): 4t^3 - 6t + 1 = 0, the root near t = 1.13
+    t = max(np.roots([4, 0, -6, 1]).real)
+    assert r.feasible and r.x == pytest.approx([t ** 2 + 0.5], abs=1e-5)
+    p = rosen_disk()
+    r1, r2 = SOLVERS["slsqp"](p, x0=[-1, 2]), SOLVERS["slsqp"](p, x0=[-1, 2])
+    assert r1.x.tolist() == r2.x.tolist()                    # deterministic, functions built once
+    assert p.counter.snapshot() == (r1.n_evals + r2.n_evals, r1.n_grad_evals + r2.n_grad_evals)
+    assert SOLVERS["slsqp"](p, x0=[-1, 2], budget=2).status == "Iteration limit reached"
+    with pytest.raises(SolverInputError):
+        SOLVERS["slsqp"](p, maxiter=5)
     assert pickle.loads(pickle.dumps(p)).transient == {}
 
 

@@ -3,15 +3,19 @@
 Where the tasks run (``scheduler``: ``None`` for a local cluster, ``"tcp://HOST:PORT"``, ``"sync"``)
 is :class:`studies.cluster.TaskRunner`'s business. Results are appended to ``OUT/atlas.jsonl`` as
 they arrive; the store writes a network at most once, even when a task ran twice.
+:func:`solve_networks` is the task loop alone, for any list of networks (the motor study's nine).
 """
 from __future__ import annotations
 
+import random
 import time
 from pathlib import Path
 
 from tqdm import tqdm
 
 from formulations.atlas import enumerate_networks
+from formulations.atlas.enumerate import MAX_ELEMENTS
+from formulations.errors import InputError
 from formulations.operating_point import OperatingPoint
 from formulations.problems.retuned import best_damper
 
@@ -20,7 +24,8 @@ from .families import families
 from .output import write_outputs
 from .record import result_key
 from .result import AtlasResult
-from .solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, MAX_ITER, solve_network
+from .smallest import bound_by_degree
+from .solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, EXPLORER, EXPLORERS, MAX_ITER, solve_network
 from .store import AtlasStore
 
 DEFAULT_OUT = "results/atlas"
@@ -29,14 +34,16 @@ CORNERS = "kind-wise (all inductors, all capacitors and the resistor each on one
 
 def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: OperatingPoint | None = None,
               scheduler: str | None = None, out_dir=DEFAULT_OUT, progress: bool = True, seed: int = DEFAULT_SEED,
-              max_iter: int = MAX_ITER, write: bool = True, explore_route: str = EXPLORE_ROUTE) -> AtlasResult:
-    """Optimise, verify, reduce and rank every network with one resistor and up to ``max_reactive``
-    reactive elements.
+              max_iter: int = MAX_ITER, write: bool = True, explore_route: str = EXPLORE_ROUTE, *,
+              max_resistors: int = 1, max_elements: int | None = None, explorer: str = EXPLORER,
+              bound=None, sample: int | None = None) -> AtlasResult:
+    """Optimise, verify, reduce and rank every network of 1..``max_resistors`` resistors, up to
+    ``max_reactive`` reactive elements and up to ``max_elements`` elements.
 
     Parameters
     ----------
     max_reactive : int, default 4
-        0..4 (:func:`formulations.atlas.enumerate_networks`).
+        0..5 (:func:`formulations.atlas.enumerate_networks`).
     starts : int
         Sobol starts per network (the kind-wise corners are added).
     point : OperatingPoint, optional
@@ -49,12 +56,25 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     progress : bool, default True
         tqdm bar on stderr.
     seed, max_iter : int
-        Seed of the starts, and IPOPT's iteration limit per start.
+        Seed of the starts, and the iteration limit per start.
     write : bool, default True
         Write the report files besides the checkpoint.
     explore_route : str
-        CasADi route of the starts; the best start is polished on the accurate route
+        CasADi route of the starts; the best start is polished by IPOPT on the accurate route
         (:mod:`studies.atlas.solve`).
+    max_resistors : int, default 1
+        1..3 (the default is the one-resistor atlas).
+    max_elements : int, optional
+        1..6, default ``max_reactive + max_resistors`` capped at 6.
+    explorer : str, default "slsqp"
+        The local solver of the starts, ``"slsqp"`` or ``"ipopt"`` (:mod:`studies.atlas.solve`).
+    bound : optional
+        The passive bound per degree (a :class:`~studies.bound.BoundResult`, the dict of its
+        ``bound.json`` or that file's path): the result then holds the smallest network of each
+        degree (:mod:`studies.atlas.smallest`).
+    sample : int, optional
+        Solve only a random sample of this many networks of the set (seeded by ``seed``; in the
+        set's order): a timing of the full set is its wall time times set size over sample size.
 
     Returns
     -------
@@ -63,7 +83,8 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     Raises
     ------
     InputError
-        For ``max_reactive`` outside 0..4.
+        For a set outside the enumerator's ranges, an unknown explorer or a bound of another
+        operating point.
 
     Examples
     --------
@@ -77,18 +98,25 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     """
     t0 = time.perf_counter()
     point = point if point is not None else OperatingPoint.at()
-    networks = enumerate_networks(max_reactive)
+    networks = enumerate_networks(max_reactive, max_resistors, max_elements)
+    set_size = len(networks)
+    if sample is not None:
+        networks = sample_networks(networks, sample, seed)
+    bound_J = bound_by_degree(bound, point) if bound is not None else None
+    if explorer not in EXPLORERS:
+        raise InputError(f"explorer must be one of {', '.join(EXPLORERS)}, got {explorer!r}")
     out = Path(out_dir)
     store = AtlasStore(out / "atlas.jsonl")
-    key = {net.name: result_key(net.name, point, starts, seed, max_iter, explore_route) for net in networks}
+    key = {net.name: result_key(net.name, point, starts, seed, max_iter, explore_route, explorer) for net in networks}
     todo = [net for net in networks if key[net.name] not in store]
     bar = tqdm(total=len(networks), initial=len(networks) - len(todo), desc="atlas", unit="network",
                disable=not progress, leave=False)
     timing: dict = {}
     try:
         # the largest networks first: they take longest, so the last tasks are short ones
-        todo.sort(key=lambda n: -(n.n_L + n.n_C))
-        for res in _results(todo, (point, starts, seed, max_iter, explore_route), scheduler, timing):
+        todo.sort(key=lambda n: -n.n_elements)
+        for res in solve_networks(todo, point, starts=starts, seed=seed, max_iter=max_iter,
+                                  explore_route=explore_route, explorer=explorer, scheduler=scheduler, timing=timing):
             store.add(res)
             bar.set_postfix_str(res.name, refresh=False)
             bar.update(1)
@@ -96,23 +124,57 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
         bar.close()
     results = tuple(store.get(key[net.name]) for net in networks)
     fams, z0_star = families(results), best_damper(point)
-    result = AtlasResult(point=point, networks=results, families=fams, z0_star=z0_star,
-                         settings={"max_reactive": int(max_reactive), "starts": int(starts), "seed": int(seed),
-                                   "max_iter": int(max_iter), "corners": CORNERS, "explore_route": explore_route},
+    settings = {"max_reactive": int(max_reactive), "max_resistors": int(max_resistors),
+                "max_elements": int(min(max_reactive + max_resistors, MAX_ELEMENTS) if max_elements is None
+                                    else max_elements), "starts": int(starts), "seed": int(seed), "max_iter": int(max_iter),
+                "corners": CORNERS, "explore_route": explore_route, "explorer": explorer, "set_size": set_size,
+                "sample": None if sample is None else len(networks)}
+    result = AtlasResult(point=point, networks=results, families=fams, z0_star=z0_star, settings=settings,
                          n_solved=len(todo), n_resumed=len(networks) - len(todo),
                          wall_s=time.perf_counter() - t0, cluster_startup_s=timing.get("cluster_startup_s", 0.0),
                          scheduler=("none: every network resumed" if not todo
-                                    else scheduler or f"LocalCluster({LOCAL_WORKERS} workers)"))
+                                    else scheduler or f"LocalCluster({LOCAL_WORKERS} workers)"),
+                         bound=bound_J)
     if write:
         write_outputs(result, out)
     return result
 
 
-def _results(todo, args, scheduler, timing):
-    """Yield each network's result as it finishes (any order)."""
+def sample_networks(networks, size: int, seed: int = DEFAULT_SEED) -> tuple:
+    """A seeded random sample of ``size`` of ``networks``, in their order (all of them if fewer).
+
+    Examples
+    --------
+    >>> from formulations.atlas import enumerate_networks
+    >>> picks = [tuple(n.name for n in sample_networks(enumerate_networks(1), 2, seed=3)) for _ in range(2)]
+    >>> len(picks[0]), picks[0] == picks[1]
+    (2, True)
+    """
+    if isinstance(size, bool) or not isinstance(size, int) or size < 1:
+        raise InputError(f"a sample holds at least one network, got {size!r}")
+    networks = tuple(networks)
+    keep = set(random.Random(seed).sample(range(len(networks)), min(size, len(networks))))
+    return tuple(n for i, n in enumerate(networks) if i in keep)
+
+
+def solve_networks(networks, point: OperatingPoint, *, starts: int = DEFAULT_STARTS, seed: int = DEFAULT_SEED,
+                   max_iter: int = MAX_ITER, explore_route: str = EXPLORE_ROUTE, explorer: str = EXPLORER,
+                   scheduler: str | None = None, timing: dict | None = None):
+    """Yield :func:`~studies.atlas.solve.solve_network` of each network as it finishes (any order),
+    one task per network on ``scheduler`` (:class:`studies.cluster.TaskRunner`); the runner's
+    start-up time goes to ``timing["cluster_startup_s"]``.
+
+    Examples
+    --------
+    >>> from formulations.atlas import enumerate_networks
+    >>> [r.name for r in solve_networks(enumerate_networks(0), OperatingPoint.at(), starts=1, scheduler="sync")]
+    ['R']
+    """
+    args = (point, starts, seed, max_iter, explore_route, explorer)
     with TaskRunner(scheduler) as run:
-        yield from run.completed(solve_network, [(net, *args) for net in todo])
-        timing["cluster_startup_s"] = run.startup_s
+        yield from run.completed(solve_network, [(net, *args) for net in networks])
+        if timing is not None:
+            timing["cluster_startup_s"] = run.startup_s
 
 
-__all__ = ["DEFAULT_OUT", "LOCAL_WORKERS", "run_atlas"]
+__all__ = ["DEFAULT_OUT", "LOCAL_WORKERS", "run_atlas", "sample_networks", "solve_networks"]

@@ -1,7 +1,9 @@
-"""What the atlas shows: ``atlas.md``, ``atlas.csv``, ``atlas.json`` and ``atlas.png`` in the output folder."""
+"""What the atlas shows: ``atlas.md``, ``atlas.csv``, ``atlas.json``, ``atlas.png`` and ``atlas_elements.png``
+in the output folder."""
 from __future__ import annotations
 
 import csv
+import json
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +13,7 @@ from ..options import write_json
 from .families import family_of
 from .result import AtlasResult
 
-CSV_COLUMNS = ("rank", "name", "netlist", "n_L", "n_C", "n_reactive", "series_parallel", "irreducible",
+CSV_COLUMNS = ("rank", "name", "netlist", "n_R", "n_L", "n_C", "n_reactive", "series_parallel", "irreducible",
                "paper_name", "feasible", "J", "violation", "BA", "SWS", "DTL", "values", "at_bounds",
                "reduces_to", "family", "positive_real", "passivity", "in_trusted_band", "n_solves", "n_evals",
                "wall_s", "infeasible_reason")
@@ -23,6 +25,7 @@ def write_outputs(result: AtlasResult, out_dir) -> dict[str, Path]:
     out.mkdir(parents=True, exist_ok=True)
     paths = {"json": write_json(out / "atlas.json", result), "csv": write_csv(result, out / "atlas.csv"),
              "png": plot(result, out / "atlas.png")}
+    paths["elements_png"] = plot_elements(json.loads(paths["json"].read_text()), out / "atlas_elements.png")
     paths["md"] = out / "atlas.md"
     paths["md"].write_text(markdown(result))
     return paths
@@ -39,7 +42,7 @@ def write_csv(result: AtlasResult, path) -> Path:
         w.writerow(CSV_COLUMNS)
         for rank, r in enumerate(result.ranked(), 1):
             rms = r.rms.to_dict() if r.rms is not None else {}
-            w.writerow([rank, r.name, r.netlist, r.n_L, r.n_C, r.n_reactive, r.series_parallel, r.irreducible,
+            w.writerow([rank, r.name, r.netlist, r.network.n_R, r.n_L, r.n_C, r.n_reactive, r.series_parallel, r.irreducible,
                         r.paper_name or "", r.feasible, cell(r.J, ".10g"), cell(r.violation, ".6g"),
                         *(cell(rms.get(k), ".8g") for k in ("BA", "SWS", "DTL")),
                         "; ".join(f"{k}={v:.8g}" for k, v in r.values.items()),
@@ -58,20 +61,50 @@ def _best_by(result: AtlasResult, group) -> dict:
     return dict(sorted(best.items()))
 
 
+def describe_set(settings: dict) -> str:
+    """``"one resistor and up to 4 reactive elements"``, ``"1..2 resistors, up to 4 reactive elements"``, ..
+
+    >>> describe_set({"max_reactive": 5, "max_resistors": 3, "max_elements": 6})
+    '1..3 resistors, up to 5 reactive elements, at most 6 elements'
+    """
+    k, r = settings["max_reactive"], settings.get("max_resistors", 1)
+    e = settings.get("max_elements", k + r)
+    text = (f"one resistor and up to {k} reactive elements" if r == 1 else
+            f"1..{r} resistors, up to {k} reactive elements")
+    return text + (f", at most {e} elements" if e < k + r else "")
+
+
+def smallest_table(result: AtlasResult) -> list[str]:
+    """The smallest network of each bound degree, as markdown lines (empty without a bound)."""
+    rows = []
+    for x in result.smallest():
+        rows.append([str(x.degree), f"{x.bound_J:.6f}", "yes" if x.attains else "no",
+                     f"`{x.name}`" if x.name else "-", str(x.n_elements or "-"), str(x.n_R or "-"),
+                     cell(x.J, ".6f"), cell(None if x.gap is None else 100 * x.gap, "+.4f"),
+                     _values(x.values) if x.values else "-"])
+    if not rows:
+        return []
+    return _table(rows, ["degree", "bound J", "attained", "smallest network (or closest)", "elements", "R",
+                         "J", "gap %", "values (SI)"])
+
+
 def markdown(result: AtlasResult) -> str:
     """The atlas report: Z0* to beat, the best by size and by mix, the families, the ranking."""
     p, c, z = result.point, result.counts(), result.z0_star
     fam = family_of(result.families)
     s = result.settings
     lines = [
-        f"# Topology atlas: {c['networks']} networks, one resistor and up to {s['max_reactive']} reactive elements",
+        f"# Topology atlas: {c['networks']} networks, {describe_set(s)}",
         "",
         f"Operating point: {p.speed_m_s:g} m/s, noise intensity {p.noise_intensity:g}, baseline damper "
         f"{p.baseline_damping_Ns_per_m:g} N s/m, motor constant {p.motor_constant:g}, coil R_m {p.coil[0]:g} ohm, L_m {p.coil[1]:g} H, box `{p.box.name}` "
         f"(L {list(p.box.inductance_H)} H, C {list(p.box.capacitance_F)} F, R {list(p.box.resistance_ohm)} ohm).",
-        f"Each network: multi-start IPOPT from {s['starts']} scrambled Sobol starts (seed {s['seed']}) and the "
-        f"{s['corners']} box corners, at most {s['max_iter']} iterations a start; every optimum re-evaluated by "
-        "the numpy path. J = DTL/DTL_pas subject to BA, SWS, DTL no worse than the baseline.",
+        f"Each network: a multi-start by {s.get('explorer', 'ipopt').upper()} from {s['starts']} scrambled Sobol "
+        f"starts (seed {s['seed']}) and the {s['corners']} box corners, at most {s['max_iter']} iterations a start"
+        + ("" if s.get("explorer", "ipopt") == "ipopt" and s.get("explore_route") == "hybrid" else
+           ", the best polished by IPOPT on the accurate route")
+        + "; every optimum re-evaluated by the numpy path. J = DTL/DTL_pas subject to BA, SWS, DTL no worse than "
+        "the baseline.",
         "",
         f"**Line to beat: Z0\\* (the retuned damper, c = {z.damping_Ns_per_m:.5g} N s/m), J = {z.J:.6f}.** "
         f"{c['beat_z0_star']} of {c['networks']} networks beat it"
@@ -83,9 +116,11 @@ def markdown(result: AtlasResult) -> str:
         f"{c['short_of_reduced_optimum']} (an element on a bound is not an exact short or open: each 1e-9 H "
         "inductor in series with the resistor raises J by about 5e-5; hence several families can reduce "
         "to one network)",
-        f"- IPOPT solves: {c['ipopt_solves']}, evaluations: {c['evaluations']}; optima outside the CasADi "
-        f"trusted band: {c['optima_outside_trusted_band']} (IPOPT end points outside it: "
+        f"- local solves: {c['ipopt_solves']}, evaluations: {c['evaluations']}; optima outside the CasADi "
+        f"trusted band: {c['optima_outside_trusted_band']} (solve end points outside it: "
         f"{c['starts_outside_trusted_band']} of {c['ipopt_solves']})",
+        f"- task CPU time {c['task_cpu_seconds']:.1f} s: {cell(c['networks_per_core_second'], '.3g')} networks and "
+        f"{cell(c['evaluations_per_core_second'], '.4g')} evaluations per core-second",
         f"- optima not confirmed positive real: {c['not_positive_real']} (every passive network is positive "
         "real: each one is a verifier or evaluator bug, listed below); starts where the evaluator raised: "
         f"{c['evaluator_errors']} (listed below)",
@@ -102,9 +137,19 @@ def markdown(result: AtlasResult) -> str:
     head = ["", "network", "J", "vs Z0*", "reduces to", "values (SI)"]
     lines += ["## Best network for each number of reactive elements", ""]
     lines += _table([row(str(k), r) for k, r in _best_by(result, lambda r: r.n_reactive).items()], ["K", *head[1:]])
+    if s.get("max_resistors", 1) > 1 or s.get("max_elements", 0) > 5:
+        lines += ["", "## Best network for each number of resistors and of elements", ""]
+        lines += _table([row(f"{k[0]} R, {k[1]} elements", r)
+                         for k, r in _best_by(result, lambda r: (r.network.n_R, r.network.n_elements)).items()],
+                        ["set", *head[1:]])
     lines += ["", "## Best network for each (inductors, capacitors) mix", ""]
     lines += _table([row(f"{k[0]}L {k[1]}C", r) for k, r in _best_by(result, lambda r: (r.n_L, r.n_C)).items()],
                     ["mix", *head[1:]])
+    if result.bound:
+        lines += ["", "## The smallest network of each bound degree", "",
+                  "Fewest elements, then fewest resistors, among the networks whose optimum is within 1e-4 (relative) "
+                  "of the passive bound of that degree; where none is, the closest network and its gap.", ""]
+        lines += smallest_table(result)
     lines += ["", "## The paper's nine", ""]
     paper = sorted((r for r in result.networks if r.paper_name), key=lambda r: r.paper_name)
     lines += _table([[r.paper_name, f"`{r.name}`", cell(r.J, ".6f") if r.feasible else "infeasible",
@@ -123,8 +168,8 @@ def markdown(result: AtlasResult) -> str:
                           ["network", "netlist", "values", "code", "reason"]))
     broken = [(r, e) for r in result.networks for e in r.evaluator_errors]
     lines += ["", "## Evaluator errors", "",
-              "Starts at whose IPOPT end point the numpy evaluator raised (a bug in the evaluator; the start "
-              "is left out of the network's optimum). Each is reproduced by IPOPT from the x0 given (log10 "
+              "Starts at whose end point the numpy evaluator raised (a bug in the evaluator; the start "
+              "is left out of the network's optimum). Each is reproduced by the explorer from the x0 given (log10 "
               "values in the order of the netlist's elements).", ""]
     lines += (["None."] if not broken else
               _table([[f"`{r.name}`", f"`{r.netlist}`", e["start"], ", ".join(f"{v:.6g}" for v in e["x0"]),
@@ -180,4 +225,50 @@ def plot(result: AtlasResult, path) -> Path:
     return Path(path)
 
 
-__all__ = ["markdown", "plot", "write_csv", "write_outputs"]
+def plot_elements(atlas: dict, path, bound: dict | None = None) -> Path:
+    """J against the number of elements, one marker and horizontal slot per number of resistors, the
+    passive bound of each degree as a line and Z0*, from an ``atlas.json`` dict (infeasible networks are
+    not drawn). ``bound`` is ``{degree: J}``, by default the atlas's own ``bound_by_degree``."""
+    import matplotlib  # heavy: only the figure needs it
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    nets = atlas["networks"]
+    feasible = [n for n in nets if n.get("feasible") and n.get("J") is not None]
+    bound = {int(k): float(v) for k, v in (bound or atlas.get("bound_by_degree") or {}).items() if int(k) >= 1}
+    z0 = atlas["z0_star"]["J"]
+    size = lambda n: int(n.get("n_R", 1)) + int(n["n_L"]) + int(n["n_C"])
+    fig = Figure(figsize=(7.5, 4.8))
+    ax = fig.add_subplot()
+    rng = np.random.default_rng(0)  # horizontal jitter only, within each resistor count's slot
+    by_r = sorted({int(n.get("n_R", 1)) for n in feasible})
+    width = 0.8 / max(len(by_r), 1)
+    for i, k in enumerate(by_r):
+        group = [n for n in feasible if int(n.get("n_R", 1)) == k]
+        x = [size(n) - 0.4 + width * (i + 0.5 + rng.uniform(-0.35, 0.35)) for n in group]
+        ax.scatter(x, [n["J"] for n in group], marker="os^"[i % 3], s=10, alpha=0.5,
+                   label=f"{k} resistor{'s' if k > 1 else ''} ({len(group)})")
+    sizes = sorted({size(n) for n in nets})
+    right = max(sizes, default=1) + 0.5
+    for n, J in sorted(bound.items()):
+        ax.axhline(J, color="0.35", lw=0.7, ls=":")
+        ax.annotate(f"bound n = {n}", (right, J), xytext=(-2, 1), textcoords="offset points", ha="right",
+                    va="bottom", fontsize=7, color="0.35")
+    ax.axhline(z0, color="C3", ls="--", lw=1, label=f"Z0* J = {z0:.4f}")
+    ax.set_xlim(min(sizes, default=1) - 0.5, right)
+    ax.set_xticks(sizes)
+    if feasible:   # from just below the lowest J or bound to just above Z0*: the rest is far away
+        low = min([n["J"] for n in feasible] + list(bound.values()))
+        ax.set_ylim(low - 0.15 * (z0 - low), z0 + 0.3 * (z0 - low))
+    ax.set_xlabel("number of elements")
+    ax.set_ylabel("J = DTL / DTL_pas at the optimum")
+    ax.set_title(f"Atlas, box {atlas['operating_point']['box']['name']}: {len(feasible)} feasible networks by "
+                 "size and resistors (J above the frame not drawn)", fontsize=9)
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    return Path(path)
+
+
+__all__ = ["describe_set", "markdown", "plot", "plot_elements", "smallest_table", "write_csv", "write_outputs"]

@@ -61,6 +61,7 @@ class NetworkResult:
     ``at_bounds`` the elements within :data:`~studies.atlas.solve.AT_BOUND_DECADES` of a bound.
     ``in_trusted_band`` says whether the optimum's state matrix lies in the CasADi graph's trusted
     band; ``n_starts_outside_band`` counts the starts whose IPOPT end point does not.
+    ``wall_s`` and ``cpu_s`` are the task's wall and CPU seconds.
     ``reduction`` is ``None`` for an infeasible network; ``infeasible_reason`` is a structural
     reason where one is known. ``evaluator_errors`` lists the starts at whose IPOPT end point the numpy
     evaluator failed (an evaluator bug: start label, x0, error); those starts are not counted in
@@ -101,6 +102,10 @@ class NetworkResult:
     evaluator_errors: tuple = ()
     explore_route: str = "fast"
     polished: bool = False
+    #: the local solver of the starts (records written before atlas II: IPOPT)
+    explorer: str = "ipopt"
+    #: CPU seconds of the task's process (its core-seconds; ``wall_s`` includes waiting for a core)
+    cpu_s: float = 0.0
 
     # the network's own fields, read through (they are stored once, in ``network``)
     name = property(lambda self: self.network.name)
@@ -124,7 +129,8 @@ class NetworkResult:
         return self.n_L + self.n_C
 
     def key(self) -> tuple:
-        return result_key(self.name, self.point, self.starts, self.seed, self.max_iter, self.explore_route)
+        return result_key(self.name, self.point, self.starts, self.seed, self.max_iter, self.explore_route,
+                          self.explorer)
 
     def to_dict(self) -> dict:
         out = {**self.network.to_dict(),
@@ -141,7 +147,7 @@ class NetworkResult:
     def from_dict(cls, d: dict) -> "NetworkResult":
         names = {f.name for f in fields(cls)} - {"point", "network"}
         known = {k: d[k] for k in names if k in d}
-        network = AtlasNetwork(**{f.name: d[f.name] for f in fields(AtlasNetwork)})
+        network = AtlasNetwork(**{f.name: d[f.name] for f in fields(AtlasNetwork) if f.name in d})
         known["rms"] = None if d.get("rms") is None else RMS.from_dict(d["rms"])
         known["reduction"] = None if d.get("reduction") is None else Reduction.from_dict(d["reduction"])
         known["passivity"] = None if d.get("passivity") is None else Passivity.from_dict(d["passivity"])
@@ -150,10 +156,10 @@ class NetworkResult:
 
 
 def result_key(name: str, point: OperatingPoint, starts: int, seed: int, max_iter: int,
-               explore_route: str = "fast") -> tuple:
+               explore_route: str = "fast", explorer: str = "slsqp") -> tuple:
     """Identity of a network's result in the atlas store: the network, the operating point, the
-    number of Sobol starts, their seed, IPOPT's iteration limit and the route of the starts."""
-    return (name, point.key(), int(starts), int(seed), int(max_iter), str(explore_route))
+    number of Sobol starts, their seed, the iteration limit, the route and the solver of the starts."""
+    return (name, point.key(), int(starts), int(seed), int(max_iter), str(explore_route), str(explorer))
 
 
 __all__ = ["NetworkResult", "Passivity", "Reduction", "result_key"]

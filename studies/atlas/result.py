@@ -8,6 +8,7 @@ from formulations.problems.retuned import RetunedDamper
 
 from .families import Family
 from .record import NetworkResult
+from .smallest import Smallest, smallest_networks
 
 #: a network "beats" Z0* where its J is lower by more than this, relative (a resistor alone is Z0*
 #: itself, J equal to within the solvers' tolerance)
@@ -36,6 +37,9 @@ class AtlasResult:
     n_solved, n_resumed : int
     wall_s, cluster_startup_s : float
     scheduler : str
+    bound : dict or None
+        ``{degree: passive bound J}`` given to :func:`~studies.atlas.run_atlas`; :meth:`smallest`
+        answers it.
 
     Examples
     --------
@@ -57,6 +61,11 @@ class AtlasResult:
     wall_s: float
     cluster_startup_s: float
     scheduler: str
+    bound: dict | None = None
+
+    def smallest(self) -> tuple[Smallest, ...]:
+        """The smallest network of each bound degree (:mod:`studies.atlas.smallest`); empty without a bound."""
+        return smallest_networks([r.to_dict() for r in self.networks], self.bound) if self.bound else ()
 
     @property
     def feasible(self) -> tuple[NetworkResult, ...]:
@@ -101,10 +110,14 @@ class AtlasResult:
         solved = self.networks
         n_evals = sum(r.n_evals for r in solved)
         task_s = sum(r.wall_s for r in solved)
+        cpu_s = sum(r.cpu_s for r in solved)
         beat = self.beating_z0()
         z = self.z0_star.J
         return {
             "networks": len(self.networks), "feasible": len(self.feasible),
+            "by_resistors": {str(k): sum(r.network.n_R == k for r in solved)
+                             for k in sorted({r.network.n_R for r in solved})},
+            "series_parallel": sum(r.series_parallel for r in solved),
             "infeasible": len(self.networks) - len(self.feasible),
             "families": len(self.families),
             "distinct_reduced_networks": len({f.reduces_to for f in self.families}),
@@ -112,7 +125,9 @@ class AtlasResult:
             "beat_z0_star": len(beat),
             "best_gain_over_z0_star": (z - beat[0].J) / z if beat else None,
             "ipopt_solves": sum(r.n_solves for r in solved), "evaluations": n_evals,
-            "task_seconds": task_s,
+            "task_seconds": task_s, "task_cpu_seconds": cpu_s,
+            "networks_per_core_second": len(solved) / cpu_s if cpu_s else None,
+            "evaluations_per_core_second": n_evals / cpu_s if cpu_s else None,
             "evaluations_per_task_second": n_evals / task_s if task_s else None,
             "evaluations_per_wall_second": n_evals / self.wall_s if self.wall_s else None,
             "optima_outside_trusted_band": sum(r.in_trusted_band is False for r in solved),
@@ -128,7 +143,9 @@ class AtlasResult:
                 "z0_star": {"J": self.z0_star.J, "damping_Ns_per_m": self.z0_star.damping_Ns_per_m,
                             "feasible": self.z0_star.feasible},
                 "counts": self.counts(), "n_solved": self.n_solved, "n_resumed": self.n_resumed,
-                "scheduler": self.scheduler, "cluster_startup_s": self.cluster_startup_s, "wall_s": self.wall_s}
+                "scheduler": self.scheduler, "cluster_startup_s": self.cluster_startup_s, "wall_s": self.wall_s,
+                "bound_by_degree": None if self.bound is None else {str(n): J for n, J in self.bound.items()},
+                "smallest_per_degree": [x.to_dict() for x in self.smallest()]}
 
 
 __all__ = ["AtlasResult", "BEAT_RTOL"]

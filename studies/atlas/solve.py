@@ -1,24 +1,35 @@
-"""One network of the atlas: multi-start IPOPT on the Table 2 problem, verified and reduced.
+"""One network of the atlas: a multi-start on the Table 2 problem, polished by IPOPT, verified and reduced.
 
 Starts (log10 element values, in the problem's parameter order):
 
 * ``starts`` scrambled Sobol points of the box (seeded; :func:`solvers.multistart.sobol_starts`);
 * the kind-wise corners: every element of one kind (L, C or R) on the same bound, every
   combination of the kinds present -- at most 2^3 = 8 corners, among them all-lower and
-  all-upper, instead of the 2^n corners of the box. They are cheap (about 0.05 s a solve) and
-  they are where the optima of the bridges lie: many elements on a bound, same-kind elements
-  on the same one.
+  all-upper, instead of the 2^n corners of the box. They are cheap and they are where the
+  optima of the bridges lie: many elements on a bound, same-kind elements on the same one.
 
-Each start is one IPOPT solve in this process (the task is the unit of work on Dask), at most
-:data:`MAX_ITER` iterations; IPOPT's end point is re-evaluated by the numpy path
+Each start is one local solve in this process (the task is the unit of work on Dask), at most
+:data:`MAX_ITER` iterations, by the explorer :data:`EXPLORER`: ``"slsqp"`` (scipy's active-set
+SQP with the CasADi graph's exact gradients, :mod:`solvers.slsqp`) or ``"ipopt"`` (the atlas's
+explorer until atlas II). Their end points are re-evaluated by the numpy path
 (``problem.evaluate``), which alone decides J and feasibility.
 
-Routes. The starts explore with the CasADi route :data:`EXPLORE_ROUTE` (``"fast"``: the graph
-alone, accurate in the trusted band); the best start is then polished by one more IPOPT solve
+Why SLSQP explores. Profiled on the 720 networks, IPOPT's exploring starts were 85 % of a
+network's time, and within them the exact Hessian of the Lagrangian (second-order AD through
+the Lyapunov solve) half of the evaluation time, IPOPT's own barrier iterations most of the
+rest: the optima sit on many bounds at once, which an interior-point method approaches through
+a sequence of barrier problems (about 40 iterations a start). SLSQP keeps the box exactly, needs
+no Hessian, and costs one value and one Jacobian of ``[J; g]`` (one Lyapunov solve shared by the
+objective and the constraints) per iteration: the same optima in a sixth of the time (the atlas
+notes compare the two explorers side by side).
+
+Routes and polish. The starts explore with the CasADi route :data:`EXPLORE_ROUTE` (``"fast"``: the
+graph alone, accurate in the trusted band); the best start is then polished by one IPOPT solve
 from its end point on the problem's accurate default route (``"hybrid"``: the graph inside the
-band, the refined numpy path with its sensitivities outside it), so the optimum reported is a
-point where IPOPT saw accurate values and derivatives. ``explore_route="hybrid"`` runs every
-start on the accurate route (about twice the time; the atlas notes compare the two).
+band, the refined numpy path with its sensitivities outside it), so the optimum reported is an
+IPOPT KKT point where IPOPT saw accurate values and derivatives. ``explore_route="hybrid"`` runs
+every start on the accurate route (about twice the time); with ``explorer="ipopt"`` the
+starts then need no polish.
 """
 from __future__ import annotations
 
@@ -29,6 +40,7 @@ import time
 import numpy as np
 
 from formulations.atlas import AtlasNetwork
+from formulations.errors import InputError
 from formulations.h2.lyapunov import in_trusted_band
 from formulations.model.netlist import Netlist
 from formulations.operating_point import OperatingPoint
@@ -48,6 +60,13 @@ DEFAULT_STARTS = 16
 DEFAULT_SEED = 0
 #: the route of the exploring starts (the polish always runs on the problem's accurate default route)
 EXPLORE_ROUTE = "fast"
+#: the local solver of the exploring starts (the polish is always IPOPT)
+EXPLORER = "mixed"
+EXPLORERS = ("mixed", "slsqp", "ipopt")
+#: SLSQP stops when J changes by less than ``ftol`` in a step; at 1e-10 it stopped on plateaus, where an
+#: element too small (or too large) to act moves J by less, far from the optimum (2 of 24 starts of
+#: C1 | (L1 + (R | C2)) reached it; 12 at 1e-16, i.e. when J no longer changes at all)
+SLSQP_OPTIONS = {"ftol": 1e-16}
 #: IPOPT iteration limit per start. Converging solves take 30-180 iterations, most under 100; a
 #: start that runs longer is mostly wandering where the loop is unstable or in IPOPT's restoration
 #: phase on a network without a feasible design, at about 1.5 ms an iteration. On every 12th
@@ -56,6 +75,9 @@ EXPLORE_ROUTE = "fast"
 MAX_ITER = 100
 #: an element is "at a bound" within this many decades of it (as for the reduction candidates)
 AT_BOUND_DECADES = 1e-3
+#: an explored end point whose summed constraint excess is below this is polished like a feasible one: SLSQP
+#: ends on its active constraints to its own tolerance, a hair outside the problem's strict g <= 0
+NEAR_FEASIBLE = 1e-6
 #: starts within this relative J of the best feasible one "reached" it
 REACHED_RTOL = 1e-4
 NO_DAMPING_PATH = ("every a-b path through the resistor passes a capacitor: no damping path at body "
@@ -101,19 +123,21 @@ def _trusted(table2: t2.Table2, values: dict) -> bool:
     return in_trusted_band(A)
 
 
-def _rank(r) -> tuple:
-    """Best first: feasible by J, then by least (finite) violation, then undefined points."""
+def _rank(r, near: float = 0.0) -> tuple:
+    """Best first: feasible (or within ``near`` of it) by J, then by least (finite) violation, then
+    undefined points."""
     if r.feasible:
         return (0, r.f)
     g = np.asarray(r.g, float)
     if math.isfinite(r.f) and np.all(np.isfinite(g)):
-        return (1, float(np.sum(np.maximum(g, 0.0))))
+        excess = float(np.sum(np.maximum(g, 0.0)))
+        return (0, r.f) if excess <= near else (1, excess)
     return (2, 0.0)
 
 
 def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DEFAULT_STARTS,
                   seed: int = DEFAULT_SEED, max_iter: int = MAX_ITER,
-                  explore_route: str = EXPLORE_ROUTE) -> NetworkResult:
+                  explore_route: str = EXPLORE_ROUTE, explorer: str = EXPLORER) -> NetworkResult:
     """Optimise, verify and reduce one network at ``point`` (one Dask task; runs in-process).
 
     Parameters
@@ -125,28 +149,33 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
     starts, seed
         Number of scrambled Sobol starts and their seed; the kind-wise corners are added.
     max_iter
-        IPOPT iteration limit per start.
+        Iteration limit per start (and of the polish).
     explore_route
         CasADi route of the starts (module docstring); the best one is polished on the accurate
-        default route unless the starts already ran on it.
+        default route unless IPOPT explored on it.
+    explorer
+        ``"slsqp"`` or ``"ipopt"``: the local solver of the starts (module docstring).
 
     Returns
     -------
     NetworkResult
     """
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     netlist = Netlist.parse(network.netlist)
     problem = SuspensionProblem(network.name, t2.table2_problem(netlist, point))
     table2 = problem.table2
     explore = problem if explore_route == table2.route else \
         SuspensionProblem(network.name, replace(table2, route=explore_route))
-    ipopt = get_solver("ipopt")
+    if explorer not in EXPLORERS:
+        raise InputError(f"explorer must be one of {', '.join(EXPLORERS)}, got {explorer!r}")
+    ipopt, local = get_solver("ipopt"), get_solver("slsqp" if explorer == "mixed" else explorer)
     labelled = start_points(problem, starts, seed)
     labels, results, errors = [], [], []
 
-    def attempt(prob, label, x):
+    def attempt(solver, prob, label, x):
         try:
-            results.append(ipopt(prob, x0=x, budget=max_iter, seed=seed))
+            results.append(solver(prob, x0=x, budget=max_iter, seed=seed,
+                                  **(SLSQP_OPTIONS if solver is not ipopt else {})))
             labels.append(label)
         except np.linalg.LinAlgError as exc:
             # an evaluator bug at IPOPT's end point: kept with the start that reproduces it and
@@ -154,23 +183,25 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
             errors.append({"start": label, "x0": list(map(float, x)), "error": f"{type(exc).__name__}: {exc}"})
 
     for label, x in labelled:
-        attempt(explore, label, x)
+        attempt(local, explore, label, x)
+        if explorer == "mixed" and not label.startswith("sobol"):
+            attempt(ipopt, explore, f"{label}/ipopt", x)
     if not results:
         raise RuntimeError(f"{network.name}: the evaluator failed at every start: {errors}")
     outside = sum(not _trusted(table2, table2.values(r.x)) for r in results)
-    i_best = min(range(len(results)), key=lambda i: _rank(results[i]))
-    polished = explore is not problem
+    polished = explore is not problem or explorer != "ipopt"
     if polished:
-        attempt(problem, f"{labels[i_best]}+polish", results[i_best].x)
-        if labels[-1].endswith("+polish") and _rank(results[-1]) <= _rank(results[i_best]):
-            i_best = len(results) - 1
+        seed_start = min(range(len(results)), key=lambda i: _rank(results[i], NEAR_FEASIBLE))
+        attempt(ipopt, problem, f"{labels[seed_start]}+polish", results[seed_start].x)
+    # the polish wins a tie
+    i_best = min(range(len(results)), key=lambda i: (_rank(results[i]), not labels[i].endswith("+polish")))
     best = results[i_best]
     values = table2.values(best.x)
     rms = table2.rms(best.x)
     defined = rms is not None and math.isfinite(best.f)
     J = float(best.f) if defined else None
     violation = float(np.sum(np.maximum(best.g, 0.0))) if defined else None
-    reached = sum(r.feasible and abs(r.f - best.f) <= REACHED_RTOL * abs(best.f) for r in results) \
+    reached = sum(_rank(r, NEAR_FEASIBLE)[0] == 0 and abs(r.f - best.f) <= REACHED_RTOL * abs(best.f) for r in results) \
         if best.feasible else 0
     n_evals = sum(r.n_evals for r in results)
     reduction = None
@@ -184,10 +215,12 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
         network=network, point=point, starts=int(starts), corners=len(labelled) - int(starts), seed=int(seed),
         max_iter=int(max_iter), feasible=bool(best.feasible), J=J, violation=violation, values=values, rms=rms,
         at_bounds=at_bounds(values, point), in_trusted_band=_trusted(table2, values) if defined else None,
-        n_starts_outside_band=int(outside), n_reached=int(reached), n_solves=len(labelled) + int(polished), n_evals=int(n_evals),
+        n_starts_outside_band=int(outside), n_reached=int(reached), n_solves=len(results) + len(errors), n_evals=int(n_evals),
         wall_s=time.perf_counter() - t0, infeasible_reason=reason, reduction=reduction, passivity=passivity,
         best_start=labels[i_best], n_grad_evals=int(sum(r.n_grad_evals for r in results)),
-        evaluator_errors=tuple(errors), explore_route=explore_route, polished=polished)
+        evaluator_errors=tuple(errors), explore_route=explore_route, polished=polished, explorer=explorer,
+        cpu_s=time.process_time() - cpu0)
 
-__all__ = ["AT_BOUND_DECADES", "DEFAULT_SEED", "DEFAULT_STARTS", "EXPLORE_ROUTE", "MAX_ITER", "at_bounds", "kindwise_corners",
+__all__ = ["AT_BOUND_DECADES", "DEFAULT_SEED", "DEFAULT_STARTS", "EXPLORER", "EXPLORERS", "EXPLORE_ROUTE", "MAX_ITER",
+           "at_bounds", "kindwise_corners",
            "solve_network", "start_points"]

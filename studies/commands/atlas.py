@@ -1,34 +1,64 @@
-"""``hmdv atlas``: every network of one resistor and up to four reactive elements, optimised and ranked."""
+"""``hmdv atlas``: every network of 1..3 resistors and up to five reactive elements, optimised and ranked."""
 from __future__ import annotations
 
+from pathlib import Path
+
 from formulations.atlas import enumerate_networks
-from studies.atlas import engine, solve
-from studies.options import add_operating_point_args, add_scheduler_arg, emit, int_at_least, operating_point_from
+from formulations.atlas.enumerate import MAX_ELEMENTS, MAX_REACTIVE, MAX_RESISTORS
+from formulations.errors import InputError
+from studies.atlas import bench, engine, solve
+from studies.options import (add_operating_point_args, add_scheduler_arg, emit, int_at_least, operating_point_from,
+                             write_json)
 
 
 def register(sub):
     p = sub.add_parser(
-        "atlas", help="optimise, verify and rank every network of one resistor and up to 4 reactive elements",
-        description="The topology atlas: every two-terminal network with one resistor and at most K inductors "
-                    "and capacitors (each once up to isomorphism), each solved on the Table 2 problem by "
-                    "multi-start IPOPT (scrambled Sobol starts plus the kind-wise box corners) as one Dask task, "
-                    "re-evaluated by the numpy path, reduced (elements at a bound as shorts and opens), checked "
-                    "positive real, grouped into families and ranked against Z0*. Checkpointed per network to "
-                    "OUT/atlas.jsonl (a rerun resumes); writes atlas.md, atlas.csv, atlas.json and atlas.png.")
+        "atlas", help="optimise, verify and rank every network of up to 3 resistors and 5 reactive elements",
+        description="The topology atlas: every two-terminal network with 1..R resistors, at most K inductors "
+                    "and capacitors and at most E elements (each once up to isomorphism and the order of series "
+                    "blocks; every graph: series-parallel, bridges, bridges nested in either), each solved on the "
+                    "Table 2 problem by a multi-start (scrambled Sobol starts plus the kind-wise box corners, "
+                    "explored by SLSQP and the best polished by IPOPT) as one Dask task, re-evaluated by the numpy "
+                    "path, reduced (elements at a bound as shorts and opens), checked positive real, grouped into "
+                    "families and ranked against Z0*; with --bound, the smallest network of each bound degree. "
+                    "Checkpointed per network to OUT/atlas.jsonl (a rerun resumes); writes atlas.md, atlas.csv, "
+                    "atlas.json, atlas.png and atlas_elements.png.")
     p.add_argument("--list", action="store_true",
-                   help="list the networks (name, netlist, n_L, n_C, series_parallel, irreducible) without solving")
+                   help="list the networks (name, netlist, n_R, n_L, n_C, series_parallel, irreducible) without "
+                        "solving")
     p.add_argument("--max-reactive", type=int_at_least(0), default=4, metavar="K",
-                   help="at most K reactive elements, 0..4 (default 4: 720 networks)")
+                   help=f"at most K reactive elements, 0..{MAX_REACTIVE} (default 4)")
+    p.add_argument("--max-resistors", type=int_at_least(1), default=1, metavar="R",
+                   help=f"1..R resistors, R in 1..{MAX_RESISTORS} (default 1: with K = 4, today's 720 networks)")
+    p.add_argument("--max-elements", type=int_at_least(1), default=None, metavar="E",
+                   help=f"at most E elements in all, 1..{MAX_ELEMENTS} (default K + R, at most {MAX_ELEMENTS})")
     p.add_argument("--starts", type=int_at_least(0), default=solve.DEFAULT_STARTS, metavar="N",
                    help=f"scrambled Sobol starts per network, besides the corners (default {solve.DEFAULT_STARTS})")
     p.add_argument("--seed", type=int_at_least(0), default=solve.DEFAULT_SEED, metavar="S",
                    help=f"seed of the Sobol starts (default {solve.DEFAULT_SEED})")
     p.add_argument("--max-iter", type=int_at_least(1), default=solve.MAX_ITER, metavar="N",
-                   help=f"IPOPT iteration limit per start (default {solve.MAX_ITER})")
+                   help=f"iteration limit per start and of the polish (default {solve.MAX_ITER})")
     p.add_argument("--explore-route", choices=("fast", "hybrid"), default=solve.EXPLORE_ROUTE,
                    help="CasADi route of the starts: fast (the graph alone; the best start is then polished on "
                         "the accurate hybrid route) or hybrid (every start accurate, about twice the time); "
                         f"default {solve.EXPLORE_ROUTE}")
+    p.add_argument("--explorer", choices=solve.EXPLORERS, default=solve.EXPLORER,
+                   help="local solver of the starts: slsqp (active-set SQP with exact gradients) or ipopt (the "
+                        f"explorer before atlas II, about three times slower); default {solve.EXPLORER}")
+    p.add_argument("--sample", type=int_at_least(1), default=None, metavar="N",
+                   help="solve a random sample of N networks of the set (seeded by --seed), N >= 1; the report "
+                        "gives the full set's wall time extrapolated from it")
+    p.add_argument("--compare-explorers", metavar="A,B", default=None,
+                   help="instead of the atlas: solve each network (of the set or --sample) with each explorer "
+                        "in turn in this process, alternating their order, and compare CPU time and optima; "
+                        "writes OUT/explorers.json (e.g. ipopt,mixed)")
+    p.add_argument("--bench-workers", metavar="N1,N2", default=None,
+                   help="instead of the atlas: time the set (or --sample) on real `dask worker` clusters of "
+                        "these sizes on 127.0.0.1 (each worker one process, one thread; sizes 1..16); writes "
+                        "OUT/workers.json (e.g. 1,2)")
+    p.add_argument("--bound", metavar="FILE", default=None,
+                   help="bound.json of `hmdv bound` at the same operating point: report the smallest network of "
+                        "each bound degree")
     add_operating_point_args(p, box=True)
     add_scheduler_arg(p)
     p.add_argument("--out", default=engine.DEFAULT_OUT, metavar="DIR",
@@ -38,31 +68,100 @@ def register(sub):
     p.set_defaults(func=run)
 
 
+def _explorers(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if len(names) < 2 or any(n not in solve.EXPLORERS for n in names):
+        raise InputError(f"--compare-explorers takes two or more of {', '.join(solve.EXPLORERS)}, got {text!r}")
+    return names
+
+
+def _worker_counts(text: str) -> list[int]:
+    try:
+        counts = [int(n) for n in text.split(",") if n.strip()]
+    except ValueError:
+        counts = []
+    if not counts or any(not 1 <= n <= 16 for n in counts):
+        raise InputError(f"--bench-workers takes worker counts from 1 to 16, e.g. 1,2; got {text!r}")
+    return counts
+
+
 def run(args):
+    # enumerate first: a bad set is one line before any cluster starts
+    nets = enumerate_networks(args.max_reactive, args.max_resistors, args.max_elements)
     if args.list:
-        nets = enumerate_networks(args.max_reactive)
-        text = "\n".join(f"{n.name:44s} {n.netlist:44s} L={n.n_L} C={n.n_C} "
+        text = "\n".join(f"{n.name:52s} {n.netlist:52s} R={n.n_R} L={n.n_L} C={n.n_C} "
                          f"{'sp' if n.series_parallel else 'bridge':6s} {'irreducible' if n.irreducible else ''}"
                          for n in nets) + f"\n{len(nets)} networks"
-        emit(args, {"max_reactive": args.max_reactive, "count": len(nets), "networks": [n.to_dict() for n in nets]},
-             text)
+        emit(args, {"max_reactive": args.max_reactive, "max_resistors": args.max_resistors,
+                    "max_elements": args.max_elements, "count": len(nets),
+                    "networks": [n.to_dict() for n in nets]}, text)
         return 0
     point = operating_point_from(args)
-    # enumerate first: a bad K is one line before any cluster starts
-    enumerate_networks(args.max_reactive)
+    subset = engine.sample_networks(nets, args.sample, args.seed) if args.sample else nets
+    if args.compare_explorers:
+        return _compare(args, point, subset, _explorers(args.compare_explorers))
+    if args.bench_workers:
+        return _bench_workers(args, point, subset, _worker_counts(args.bench_workers), len(nets))
     result = engine.run_atlas(max_reactive=args.max_reactive, starts=args.starts, point=point,
                               scheduler=args.scheduler, out_dir=args.out, progress=not args.no_progress,
-                              seed=args.seed, max_iter=args.max_iter, explore_route=args.explore_route)
+                              seed=args.seed, max_iter=args.max_iter, explore_route=args.explore_route,
+                              max_resistors=args.max_resistors, max_elements=args.max_elements,
+                              explorer=args.explorer, bound=args.bound, sample=args.sample)
     c = result.counts()
     ranked = [r for r in result.ranked() if r.feasible]
     best = ranked[0] if ranked else None
-    text = "\n".join([
+    lines = [
         f"{c['networks']} networks ({c['feasible']} feasible) in {result.wall_s:.1f} s "
         f"({result.n_solved} solved, {result.n_resumed} resumed)",
         f"Z0* J = {result.z0_star.J:.6f}; {c['beat_z0_star']} networks beat it",
         f"best: {best.name}  J = {best.J:.6f}  reduces to {best.reduces_to}" if best else "no feasible network",
         f"{c['families']} families; {c['not_positive_real']} optima not confirmed positive real",
-        f"written to {args.out}/",
-    ])
-    emit(args, result, text)
+    ]
+    if args.sample:
+        lines.append(f"sample of {len(result.networks)} of {len(nets)} networks: the full set would take about "
+                     f"{result.wall_s * len(nets) / len(result.networks):.0f} s at this rate")
+    for x in result.smallest():
+        lines.append(f"degree {x.degree} (bound {x.bound_J:.6f}): "
+                     + (f"{x.name}, {x.n_elements} elements, J = {x.J:.6f}" if x.attains else
+                        f"not attained; closest {x.name}, gap {100 * x.gap:.3f} %" if x.name else "no feasible network"))
+    lines.append(f"written to {args.out}/")
+    emit(args, result, "\n".join(lines))
+    return 0
+
+
+def _compare(args, point, networks, explorers) -> int:
+    from tqdm import tqdm
+
+    with tqdm(total=len(networks), desc="explorers", unit="network", disable=args.no_progress, leave=False) as bar:
+        out = bench.compare_explorers(networks, point, explorers, starts=args.starts, seed=args.seed,
+                                      max_iter=args.max_iter, explore_route=args.explore_route,
+                                      progress=lambda row: bar.update(1))
+    path = write_json(Path(args.out) / "explorers.json", out)
+    lines = [f"{len(networks)} networks, each solved by {', '.join(explorers)} in turn (load before "
+             f"{out['load_before']}, after {out['load_after']})"]
+    for e, t in out["totals"].items():
+        lines.append(f"{e:8s} CPU {t['cpu_s']:.1f} s: {t['networks_per_core_second']:.3g} networks and "
+                     f"{t['evaluations_per_core_second']:.4g} evaluations per core-second")
+    lines += [f"speed-up {explorers[-1]} over {explorers[0]}: {out['speedup']:.2f}x",
+              f"largest J of {', '.join(explorers[1:])} over {explorers[0]}: {out['worst_rel_dJ']:+.2e} (relative); "
+              f"{len(out['not_same'])} networks differ by more than {bench.SAME_RTOL:g} or in feasibility",
+              f"written to {path}"]
+    emit(args, out, "\n".join(lines))
+    return 0
+
+
+def _bench_workers(args, point, networks, counts, set_size) -> int:
+    def run(address, out_dir):
+        engine.run_atlas(max_reactive=args.max_reactive, starts=args.starts, point=point, scheduler=address,
+                         out_dir=out_dir, progress=False, seed=args.seed, max_iter=args.max_iter,
+                         explore_route=args.explore_route, max_resistors=args.max_resistors,
+                         max_elements=args.max_elements, explorer=args.explorer, write=False, sample=args.sample)
+
+    out = {**bench.worker_speedup(run, counts), "networks": len(networks), "set_size": set_size}
+    path = write_json(Path(args.out) / "workers.json", out)
+    lines = [f"{len(networks)} networks of {set_size} (load before {out['load_before']})"]
+    lines += [f"{r['workers']} worker(s): {r['wall_s']:.1f} s, speed-up {r['speedup']:.2f}x (load after "
+              f"{r['load_after']})" for r in out["runs"]]
+    lines.append(f"written to {path}")
+    emit(args, out, "\n".join(lines))
     return 0

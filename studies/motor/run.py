@@ -28,7 +28,7 @@ from formulations.problems.retuned import best_damper
 
 from ..atlas import engine
 from ..atlas.record import result_key
-from ..atlas.solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, MAX_ITER
+from ..atlas.solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, EXPLORER, MAX_ITER
 from ..atlas.store import AtlasStore
 from ..bound.engine import run_bound
 from ..cluster import LOCAL_WORKERS, start_local_cluster
@@ -128,7 +128,7 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
     base = point if point is not None else OperatingPoint.at()
     starts = (QUICK_STARTS if quick else DEFAULT_STARTS) if starts is None else int(starts)
     settings = {"starts": starts, "seed": int(seed), "max_iter": int(max_iter), "max_reactive": MAX_REACTIVE,
-                "explore_route": EXPLORE_ROUTE}
+                "explore_route": EXPLORE_ROUTE, "explorer": EXPLORER}
     out = Path(out_dir)
     store = MotorStore(out / "motor.jsonl")
     points = grid(quick)
@@ -175,20 +175,22 @@ def _with_bound(row: MotorRow, out_dir, scheduler) -> MotorRow:
 def _solve_point(g: GridPoint, base: OperatingPoint, settings: dict, scheduler, out: Path, progress) -> MotorRow:
     t0 = time.perf_counter()
     paper, wide = g.point(base, "paper"), g.point(base, "wide")
+    explorer = settings.get("explorer", "ipopt")
     args = (settings["starts"], settings["seed"], settings["max_iter"], settings["explore_route"])
     cands = [_z0_star(paper)]
     # the paper's nine, checkpointed per network like the atlas
     nine = [preset_network(n) for n in PRESETS]
     store = AtlasStore(out / "nine.jsonl")
-    key = {n.name: result_key(n.name, paper, *args) for n in nine}
+    key = {n.name: result_key(n.name, paper, *args, explorer) for n in nine}
     todo = [n for n in nine if key[n.name] not in store]
-    for res in engine._results(todo, (paper,) + args, scheduler, {}):
+    for res in engine.solve_networks(todo, paper, starts=args[0], seed=args[1], max_iter=args[2],
+                                     explore_route=args[3], explorer=explorer, scheduler=scheduler):
         store.add(res)
     cands.append(_candidate("nine", min((store.get(key[n.name]) for n in nine), key=_rank), paper))
     for kind, pt in (("atlas-paper", paper), ("atlas-wide", wide)):
         res = engine.run_atlas(max_reactive=settings["max_reactive"], starts=args[0], point=pt, scheduler=scheduler,
                                out_dir=out / kind, progress=progress, seed=args[1], max_iter=args[2],
-                               write=False, explore_route=args[3])
+                               write=False, explore_route=args[3], explorer=explorer)
         cands.append(_candidate(kind, res.ranked()[0], pt))
     return MotorRow(g, paper, tuple(cands), settings, time.perf_counter() - t0)
 

@@ -8,7 +8,7 @@ renders the paper-facing sections, :mod:`.analyses` the Section-4 analyses, and
 from __future__ import annotations
 
 from .analyses import analyses_section
-from .atlas import atlas_section
+from .atlas import atlas_section, smallest_section
 from .bound import bound_section
 from .conclusions import conclusions
 from .motor import motor_section
@@ -34,7 +34,7 @@ def render(results: dict, full: bool) -> str:
              passivity(results.get("passivity_paper")),
              generic("Pareto fronts of comfort against tyre load", results.get("pareto")),
              analyses_section(results.get("analyses")), atlas_section(results.get("atlas")),
-             bound_section(results.get("bound")),
+             bound_section(results.get("bound")), smallest_section(results.get("smallest")),
              motor_section(results.get("motor")), conclusions(results),
              _timings(results)]
     return "\n\n".join(p for p in parts if p) + "\n"

@@ -2,6 +2,7 @@
 paper's nine are from it, how many networks beat Z0* and whether structure matters."""
 from __future__ import annotations
 
+from ..atlas.output import describe_set
 from .common import figures
 
 #: boxes in the order the section shows them
@@ -43,14 +44,13 @@ def atlas_section(section: dict | None) -> str:
     """Markdown of the atlas section from ``{"paper": atlas dict, "wide": atlas dict}``."""
     if not section:
         return ""
-    lines = ["# Topology atlas: every network of one resistor and a few reactive elements", ""]
+    lines = ["# Topology atlas: every network of a few resistors and reactive elements", ""]
     for box in BOXES:
         atlas = section.get(box)
         if not atlas:
             continue
         s = summary(atlas)
-        k = atlas["settings"].get("max_reactive")
-        lines += [f"## {box.capitalize()} box (at most {k} reactive elements)", ""]
+        lines += [f"## {box.capitalize()} box ({describe_set(atlas['settings'])})", ""]
         if s["best"] is None:
             lines += [f"No network of the {s['networks']} has a feasible design.", ""]
             continue
@@ -78,6 +78,36 @@ def atlas_section(section: dict | None) -> str:
         for i, n in enumerate(ranked[:10], 1):
             lines.append(f"| {i} | {_cell(n['name'])} | {n['J']:.5f} | {_cell(n.get('reduces_to') or '-')} |")
         lines += [""] + figures(atlas.get("files")) + [""]
+    return "\n".join(lines)
+
+
+def smallest_section(section: dict | None) -> str:
+    """Markdown of the smallest network of each bound degree, per box (``{box: {"smallest": [..], ..}}``)."""
+    if not section:
+        return ""
+    lines = ["# The smallest network of each bound degree", "",
+             "For each McMillan degree n, the atlas network with the fewest elements (then the fewest resistors) "
+             "whose optimum is within 1e-4 (relative) of the passive bound of degree n; where none is, the "
+             "closest network and its remaining gap.", ""]
+    for box in BOXES:
+        part = section.get(box)
+        if not part:
+            continue
+        st = part.get("settings", {})
+        lines += [f"## {box.capitalize()} box ({st.get('max_resistors', 1)} resistor(s) at most, up to "
+                  f"{st.get('max_reactive')} reactive elements)", "",
+                  "| n | bound J | attained | network | elements | J | gap |", "|---|---|---|---|---|---|---|"]
+        for x in part["smallest"]:
+            gap = "-" if x["gap"] is None else f"{100 * x['gap']:+.4f}%"
+            lines.append(f"| {x['degree']} | {x['bound_J']:.6f} | {'yes' if x['attains'] else 'no'} | "
+                         f"{_cell(x['name'] or '-')} | {x['n_elements'] or '-'} | "
+                         f"{'-' if x['J'] is None else format(x['J'], '.6f')} | {gap} |")
+        attained = [str(x["degree"]) for x in part["smallest"] if x["attains"]]
+        missed = [x for x in part["smallest"] if not x["attains"] and x["name"]]
+        gaps = ", ".join(f"{100 * x['gap']:.3f}% (n = {x['degree']})" for x in missed)
+        lines += ["", f"Degrees attained: {', '.join(attained) or 'none'}"
+                  + (f"; the closest network to each other bound stays above it by {gaps}." if missed else "."),
+                  ""] + figures(part.get("files")) + [""]
     return "\n".join(lines)
 
 

@@ -1,0 +1,148 @@
+"""SLSQP (scipy's sequential least squares) on ``problem.casadi_nlp()`` with exact AD gradients.
+
+Solves ``min f`` s.t. ``g <= 0``, ``lower <= x <= upper`` from one start. An active-set SQP
+method: the box is kept exactly, a quasi-Newton (BFGS) model of the Lagrangian replaces the
+Hessian, and one iteration costs one evaluation of ``[f; g]`` and one of its Jacobian, both
+from one CasADi function each (the value and the constraints share their expensive
+subexpressions). On small problems whose optima sit on many bounds it needs fewer and much
+cheaper iterations than an interior-point method, which approaches every active bound through
+a sequence of barrier problems; it is meant for exploring many starts, an interior-point
+polish (``ipopt``) making the final point a KKT point to tight tolerance.
+
+Where ``[f; g]`` is not finite (the problem has no value there) the value is replaced by
+:data:`BIG` and the constraints by ``BIG`` (violated), so SLSQP's line search backs off
+instead of reading NaN. The returned ``x`` is re-evaluated with ``problem.evaluate``: the
+problem's own numerics decide ``f``, ``g`` and ``feasible``.
+
+Defaults: ``ftol=1e-10`` (scipy's precision goal on the objective), ``g_margin=1e-10`` (SLSQP
+solves ``g <= -g_margin``: it ends exactly on its active constraints, which a strict ``g <= 0``
+check would reject by rounding), ``budget`` iterations (default 100). ``n_evals`` counts
+``[f; g]`` evaluations plus the re-check, ``n_grad_evals`` Jacobian evaluations.
+
+Examples
+--------
+>>> import casadi as ca
+>>> from solvers import FunctionProblem
+>>> def nlp():
+...     x = ca.MX.sym("x", 2)
+...     return x, (x[0] - 2) ** 2 + (x[1] - 1) ** 2, x[0] + x[1] - 2
+>>> p = FunctionProblem(lambda x: float((x[0] - 2) ** 2 + (x[1] - 1) ** 2), [-5, -5], [5, 5],
+...                     constraints=lambda x: [x[0] + x[1] - 2], n_constraints=1, casadi=nlp)
+>>> r = solve(p, x0=[0.0, 0.0])
+>>> [round(float(v), 6) for v in r.x], r.feasible
+([1.5, 0.5], True)
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ._tracking import BIG, merged_options, start_point
+from .errors import SolverInputError
+from .problem import solver_cache
+from .result import Result
+
+DEFAULTS = dict(ftol=1e-10, g_margin=1e-10)
+DEFAULT_ITERATIONS = 100
+
+
+class _Functions:
+    """``[f; g]`` and its Jacobian at the last point asked for (SLSQP asks for f and g, and for their
+    derivatives, separately at the same point), through CasADi's buffered calls: no argument
+    conversion per call, which would cost more than a small problem's evaluation."""
+
+    def __init__(self, problem):
+        import casadi as ca
+
+        nlp = problem.casadi_nlp()
+        if nlp is None:
+            raise SolverInputError(f"problem {problem.name!r} has no casadi_nlp(); SLSQP needs one")
+        xs, f, g = nlp
+        fg = ca.vertcat(f, g) if problem.n_constraints else f
+        self.size, n = 1 + problem.n_constraints, problem.dim
+        self._x = np.zeros(n)
+        self._value, self._jac = np.zeros(self.size), np.zeros((n, self.size))   # column-major result
+        self._calls = []
+        for fn, out in ((ca.Function("slsqp_fg", [xs], [fg]), self._value),
+                        (ca.Function("slsqp_jac", [xs], [ca.densify(ca.jacobian(fg, xs))]), self._jac)):
+            buf, run = fn.buffer()
+            buf.set_arg(0, memoryview(self._x))
+            buf.set_res(0, memoryview(out.reshape(-1)))
+            self._calls.append((buf, run))   # the buffer must outlive its runs
+        self._keys = [None, None]
+        self._kept = [None, None]
+        self.n_values = self.n_jacobians = 0
+
+    def _get(self, which: int, x) -> np.ndarray:
+        key = x.tobytes()
+        if key != self._keys[which]:
+            self._x[:] = x
+            self._calls[which][1]()
+            out = self._value.copy() if which == 0 else self._jac.T.copy()
+            if which == 0:
+                self.n_values += 1
+                out = out if np.all(np.isfinite(out)) else np.full(self.size, BIG)
+            else:
+                self.n_jacobians += 1
+                out = np.where(np.isfinite(out), out, 0.0)
+            self._keys[which], self._kept[which] = key, out
+        return self._kept[which]
+
+    def at(self, x) -> np.ndarray:
+        return self._get(0, x)
+
+    def jac(self, x) -> np.ndarray:
+        return self._get(1, x)
+
+
+def solve(problem, x0=None, budget=None, seed=0, **options) -> Result:
+    """Minimise ``problem`` with SLSQP from one start.
+
+    Parameters
+    ----------
+    problem : Problem
+        Must provide ``casadi_nlp()``.
+    x0 : array_like, optional
+        Start (default: box centre; projected into the box).
+    budget : int, optional
+        SLSQP iterations (default 100).
+    seed : int
+        Recorded only (SLSQP is deterministic).
+    **options
+        ``ftol``, ``g_margin``.
+
+    Returns
+    -------
+    Result
+    """
+    from scipy.optimize import minimize
+
+    t0 = time.perf_counter()
+    opts = merged_options("slsqp", DEFAULTS, options)
+    cache = solver_cache(problem)
+    if "slsqp" not in cache:
+        cache["slsqp"] = _Functions(problem)
+    fns = cache["slsqp"]
+    n_values, n_jacobians = fns.n_values, fns.n_jacobians
+    x_start = start_point(problem, x0)
+    constraints = []
+    if problem.n_constraints:
+        margin = float(opts["g_margin"])
+        constraints = [{"type": "ineq", "fun": lambda x: -fns.at(x)[1:] - margin, "jac": lambda x: -fns.jac(x)[1:]}]
+    if np.all(fns.at(x_start) == BIG):
+        # no value at the start: there is no direction to take (as IPOPT's Invalid_Number_Detected)
+        x, status, nit = x_start, "no value at the start", 0
+    else:
+        out = minimize(lambda x: fns.at(x)[0], x_start, jac=lambda x: fns.jac(x)[0], method="SLSQP",
+                       bounds=list(zip(problem.lower, problem.upper)), constraints=constraints,
+                       options={"maxiter": int(budget or DEFAULT_ITERATIONS), "ftol": opts["ftol"]})
+        x, status, nit = np.asarray(out.x, float), str(out.message), int(out.nit)
+    x = np.clip(np.where(np.isfinite(x), x, x_start), problem.lower, problem.upper)
+    n_f, n_grad = fns.n_values - n_values, fns.n_jacobians - n_jacobians
+    problem.counter.record(n_f, n_grad)  # evaluated inside CasADi, not via evaluate()
+    ev = problem.evaluate(x)
+    return Result(x=x, f=float(ev.f), g=np.asarray(ev.g, float), feasible=ev.feasible, n_evals=n_f + 1,
+                  n_grad_evals=n_grad, wall_s=time.perf_counter() - t0, status=status, options=opts,
+                  solver="slsqp", seed=seed, info={"iter_count": nit, "x0": x_start.tolist()})
