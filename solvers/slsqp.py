@@ -46,6 +46,11 @@ from .result import Result
 
 DEFAULTS = dict(ftol=1e-10, g_margin=1e-10)
 DEFAULT_ITERATIONS = 100
+#: the statuses of a finished solve: converged, or nothing to do (no value at the start); the others
+#: (a failed line search, incompatible linearised constraints, the iteration limit) stopped short
+CONVERGED = "Optimization terminated successfully"
+NO_VALUE = "no value at the start"
+FINISHED = (CONVERGED, NO_VALUE)
 
 
 class _Functions:
@@ -133,7 +138,7 @@ def solve(problem, x0=None, budget=None, seed=0, **options) -> Result:
         constraints = [{"type": "ineq", "fun": lambda x: -fns.at(x)[1:] - margin, "jac": lambda x: -fns.jac(x)[1:]}]
     if np.all(fns.at(x_start) == BIG):
         # no value at the start: there is no direction to take (as IPOPT's Invalid_Number_Detected)
-        x, status, nit = x_start, "no value at the start", 0
+        x, status, nit = x_start, NO_VALUE, 0
     else:
         out = minimize(lambda x: fns.at(x)[0], x_start, jac=lambda x: fns.jac(x)[0], method="SLSQP",
                        bounds=list(zip(problem.lower, problem.upper)), constraints=constraints,

@@ -36,7 +36,7 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
               scheduler: str | None = None, out_dir=DEFAULT_OUT, progress: bool = True, seed: int = DEFAULT_SEED,
               max_iter: int = MAX_ITER, write: bool = True, explore_route: str = EXPLORE_ROUTE, *,
               max_resistors: int = 1, max_elements: int | None = None, explorer: str = EXPLORER,
-              bound=None, sample: int | None = None) -> AtlasResult:
+              bound=None, sample: int | None = None, irreducible_only: bool = False) -> AtlasResult:
     """Optimise, verify, reduce and rank every network of 1..``max_resistors`` resistors, up to
     ``max_reactive`` reactive elements and up to ``max_elements`` elements.
 
@@ -75,6 +75,9 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     sample : int, optional
         Solve only a random sample of this many networks of the set (seeded by ``seed``; in the
         set's order): a timing of the full set is its wall time times set size over sample size.
+    irreducible_only : bool, default False
+        Only the irreducible networks (no two same-kind elements in one series or parallel group):
+        a reducible network realises the family of the smaller one it reduces to.
 
     Returns
     -------
@@ -99,6 +102,8 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     t0 = time.perf_counter()
     point = point if point is not None else OperatingPoint.at()
     networks = enumerate_networks(max_reactive, max_resistors, max_elements)
+    if irreducible_only:
+        networks = tuple(n for n in networks if n.irreducible)
     set_size = len(networks)
     if sample is not None:
         networks = sample_networks(networks, sample, seed)
@@ -128,7 +133,7 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
                 "max_elements": int(min(max_reactive + max_resistors, MAX_ELEMENTS) if max_elements is None
                                     else max_elements), "starts": int(starts), "seed": int(seed), "max_iter": int(max_iter),
                 "corners": CORNERS, "explore_route": explore_route, "explorer": explorer, "set_size": set_size,
-                "sample": None if sample is None else len(networks)}
+                "sample": None if sample is None else len(networks), "irreducible_only": bool(irreducible_only)}
     result = AtlasResult(point=point, networks=results, families=fams, z0_star=z0_star, settings=settings,
                          n_solved=len(todo), n_resumed=len(networks) - len(todo),
                          wall_s=time.perf_counter() - t0, cluster_startup_s=timing.get("cluster_startup_s", 0.0),

@@ -9,10 +9,17 @@ Starts (log10 element values, in the problem's parameter order):
   optima of the bridges lie: many elements on a bound, same-kind elements on the same one.
 
 Each start is one local solve in this process (the task is the unit of work on Dask), at most
-:data:`MAX_ITER` iterations, by the explorer :data:`EXPLORER`: ``"slsqp"`` (scipy's active-set
-SQP with the CasADi graph's exact gradients, :mod:`solvers.slsqp`) or ``"ipopt"`` (the atlas's
-explorer until atlas II). Their end points are re-evaluated by the numpy path
-(``problem.evaluate``), which alone decides J and feasibility.
+:data:`MAX_ITER` iterations, by the explorer (:data:`EXPLORERS`):
+
+* ``"mixed"`` (default): SLSQP (scipy's active-set SQP with the CasADi graph's exact gradients,
+  :mod:`solvers.slsqp`) from every start; where some end point is feasible, IPOPT from each start
+  SLSQP could not finish (a failed line search, incompatible linearised constraints, the
+  iteration limit) -- the starts where IPOPT's restoration phase and barrier path find basins
+  that SLSQP misses;
+* ``"slsqp"``: SLSQP alone; ``"ipopt"``: IPOPT from every start (the atlas until atlas II).
+
+Every end point is re-evaluated by the numpy path (``problem.evaluate``), which alone decides J
+and feasibility.
 
 Why SLSQP explores. Profiled on the 720 networks, IPOPT's exploring starts were 85 % of a
 network's time, and within them the exact Hessian of the Lagrangian (second-order AD through
@@ -20,14 +27,16 @@ the Lyapunov solve) half of the evaluation time, IPOPT's own barrier iterations 
 rest: the optima sit on many bounds at once, which an interior-point method approaches through
 a sequence of barrier problems (about 40 iterations a start). SLSQP keeps the box exactly, needs
 no Hessian, and costs one value and one Jacobian of ``[J; g]`` (one Lyapunov solve shared by the
-objective and the constraints) per iteration: the same optima in a sixth of the time (the atlas
-notes compare the two explorers side by side).
+objective and the constraints) per iteration, at a fifth of IPOPT's cost per start; alone it
+missed a few optima of the wide box, hence the rescue (the atlas II notes compare the explorers).
 
 Routes and polish. The starts explore with the CasADi route :data:`EXPLORE_ROUTE` (``"fast"``: the
 graph alone, accurate in the trusted band); the best start is then polished by one IPOPT solve
 from its end point on the problem's accurate default route (``"hybrid"``: the graph inside the
 band, the refined numpy path with its sensitivities outside it), so the optimum reported is an
-IPOPT KKT point where IPOPT saw accurate values and derivatives. ``explore_route="hybrid"`` runs
+IPOPT KKT point where IPOPT saw accurate values and derivatives. Inside the band the hybrid
+route's numbers are the graph's own, so an end point there is polished on the graph (no
+accurate route to build), and kept if the polish ends inside the band too. ``explore_route="hybrid"`` runs
 every start on the accurate route (about twice the time); with ``explorer="ipopt"`` the
 starts then need no polish.
 """
@@ -49,7 +58,7 @@ from formulations.problems import table2 as t2
 from formulations.problems.pareto import damper_paths
 from dataclasses import replace
 
-from solvers import get_solver
+from solvers import get_solver, slsqp
 from solvers.multistart import sobol_starts
 
 from ..problems import SuspensionProblem
@@ -170,7 +179,7 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
         raise InputError(f"explorer must be one of {', '.join(EXPLORERS)}, got {explorer!r}")
     ipopt, local = get_solver("ipopt"), get_solver("slsqp" if explorer == "mixed" else explorer)
     labelled = start_points(problem, starts, seed)
-    labels, results, errors = [], [], []
+    labels, results, errors, dropped = [], [], [], []
 
     def attempt(solver, prob, label, x):
         try:
@@ -184,15 +193,32 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
 
     for label, x in labelled:
         attempt(local, explore, label, x)
-        if explorer == "mixed" and not label.startswith("sobol"):
-            attempt(ipopt, explore, f"{label}/ipopt", x)
+    if explorer == "mixed" and any(_rank(r, NEAR_FEASIBLE)[0] == 0 for r in results):
+        # IPOPT rescues the starts SLSQP could not finish, where the network has a feasible design
+        start_of = dict(labelled)
+        for label, r in list(zip(labels, results)):
+            if r.status not in slsqp.FINISHED:
+                attempt(ipopt, explore, f"{label}/ipopt", start_of[label])
     if not results:
         raise RuntimeError(f"{network.name}: the evaluator failed at every start: {errors}")
     outside = sum(not _trusted(table2, table2.values(r.x)) for r in results)
     polished = explore is not problem or explorer != "ipopt"
     if polished:
         seed_start = min(range(len(results)), key=lambda i: _rank(results[i], NEAR_FEASIBLE))
-        attempt(ipopt, problem, f"{labels[seed_start]}+polish", results[seed_start].x)
+        label, x = f"{labels[seed_start]}+polish", results[seed_start].x
+        accurate_route = True
+        if explorer != "ipopt" and explore is not problem and _trusted(table2, table2.values(x)):
+            # in the trusted band the accurate route's numbers are the graph's own: polishing on the
+            # graph saves building the accurate route, and a KKT point inside the band is one of both;
+            # one that left the band is dropped (its evaluations stay counted) for the accurate polish
+            n_before = len(results)
+            attempt(ipopt, explore, label, x)
+            accurate_route = len(results) == n_before or not _trusted(table2, table2.values(results[-1].x))
+            if accurate_route and len(results) > n_before:
+                dropped.append(results.pop())
+                labels.pop()
+        if accurate_route:
+            attempt(ipopt, problem, label, x)
     # the polish wins a tie
     i_best = min(range(len(results)), key=lambda i: (_rank(results[i]), not labels[i].endswith("+polish")))
     best = results[i_best]
@@ -203,7 +229,7 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
     violation = float(np.sum(np.maximum(best.g, 0.0))) if defined else None
     reached = sum(_rank(r, NEAR_FEASIBLE)[0] == 0 and abs(r.f - best.f) <= REACHED_RTOL * abs(best.f) for r in results) \
         if best.feasible else 0
-    n_evals = sum(r.n_evals for r in results)
+    n_evals = sum(r.n_evals for r in results + dropped)
     reduction = None
     if best.feasible:
         reduction, n_red = reduce_optimum(netlist, values, J, point)
@@ -215,9 +241,9 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
         network=network, point=point, starts=int(starts), corners=len(labelled) - int(starts), seed=int(seed),
         max_iter=int(max_iter), feasible=bool(best.feasible), J=J, violation=violation, values=values, rms=rms,
         at_bounds=at_bounds(values, point), in_trusted_band=_trusted(table2, values) if defined else None,
-        n_starts_outside_band=int(outside), n_reached=int(reached), n_solves=len(results) + len(errors), n_evals=int(n_evals),
+        n_starts_outside_band=int(outside), n_reached=int(reached), n_solves=len(results) + len(errors) + len(dropped), n_evals=int(n_evals),
         wall_s=time.perf_counter() - t0, infeasible_reason=reason, reduction=reduction, passivity=passivity,
-        best_start=labels[i_best], n_grad_evals=int(sum(r.n_grad_evals for r in results)),
+        best_start=labels[i_best], n_grad_evals=int(sum(r.n_grad_evals for r in results + dropped)),
         evaluator_errors=tuple(errors), explore_route=explore_route, polished=polished, explorer=explorer,
         cpu_s=time.process_time() - cpu0)
 

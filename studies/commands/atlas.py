@@ -18,7 +18,8 @@ def register(sub):
                     "and capacitors and at most E elements (each once up to isomorphism and the order of series "
                     "blocks; every graph: series-parallel, bridges, bridges nested in either), each solved on the "
                     "Table 2 problem by a multi-start (scrambled Sobol starts plus the kind-wise box corners, "
-                    "explored by SLSQP and the best polished by IPOPT) as one Dask task, re-evaluated by the numpy "
+                    "explored by SLSQP, rescued by IPOPT where SLSQP stops short, the best polished by IPOPT) as one "
+                    "Dask task, re-evaluated by the numpy "
                     "path, reduced (elements at a bound as shorts and opens), checked positive real, grouped into "
                     "families and ranked against Z0*; with --bound, the smallest network of each bound degree. "
                     "Checkpointed per network to OUT/atlas.jsonl (a rerun resumes); writes atlas.md, atlas.csv, "
@@ -43,8 +44,11 @@ def register(sub):
                         "the accurate hybrid route) or hybrid (every start accurate, about twice the time); "
                         f"default {solve.EXPLORE_ROUTE}")
     p.add_argument("--explorer", choices=solve.EXPLORERS, default=solve.EXPLORER,
-                   help="local solver of the starts: slsqp (active-set SQP with exact gradients) or ipopt (the "
-                        f"explorer before atlas II, about three times slower); default {solve.EXPLORER}")
+                   help="local solver of the starts: mixed (SLSQP from every start, IPOPT from the starts SLSQP "
+                        "could not finish), slsqp (SLSQP alone) or ipopt (the explorer before atlas II); default "
+                        f"{solve.EXPLORER}")
+    p.add_argument("--irreducible", action="store_true",
+                   help="only the irreducible networks (no two same-kind elements in one series or parallel group)")
     p.add_argument("--sample", type=int_at_least(1), default=None, metavar="N",
                    help="solve a random sample of N networks of the set (seeded by --seed), N >= 1; the report "
                         "gives the full set's wall time extrapolated from it")
@@ -88,6 +92,8 @@ def _worker_counts(text: str) -> list[int]:
 def run(args):
     # enumerate first: a bad set is one line before any cluster starts
     nets = enumerate_networks(args.max_reactive, args.max_resistors, args.max_elements)
+    if args.irreducible:
+        nets = tuple(n for n in nets if n.irreducible)
     if args.list:
         text = "\n".join(f"{n.name:52s} {n.netlist:52s} R={n.n_R} L={n.n_L} C={n.n_C} "
                          f"{'sp' if n.series_parallel else 'bridge':6s} {'irreducible' if n.irreducible else ''}"
@@ -106,7 +112,8 @@ def run(args):
                               scheduler=args.scheduler, out_dir=args.out, progress=not args.no_progress,
                               seed=args.seed, max_iter=args.max_iter, explore_route=args.explore_route,
                               max_resistors=args.max_resistors, max_elements=args.max_elements,
-                              explorer=args.explorer, bound=args.bound, sample=args.sample)
+                              explorer=args.explorer, bound=args.bound, sample=args.sample,
+                              irreducible_only=args.irreducible)
     c = result.counts()
     ranked = [r for r in result.ranked() if r.feasible]
     best = ranked[0] if ranked else None
@@ -155,7 +162,8 @@ def _bench_workers(args, point, networks, counts, set_size) -> int:
         engine.run_atlas(max_reactive=args.max_reactive, starts=args.starts, point=point, scheduler=address,
                          out_dir=out_dir, progress=False, seed=args.seed, max_iter=args.max_iter,
                          explore_route=args.explore_route, max_resistors=args.max_resistors,
-                         max_elements=args.max_elements, explorer=args.explorer, write=False, sample=args.sample)
+                         max_elements=args.max_elements, explorer=args.explorer, write=False, sample=args.sample,
+                         irreducible_only=args.irreducible)
 
     out = {**bench.worker_speedup(run, counts), "networks": len(networks), "set_size": set_size}
     path = write_json(Path(args.out) / "workers.json", out)
