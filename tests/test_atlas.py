@@ -172,8 +172,9 @@ def test_the_polished_optimum_is_where_every_start_on_the_accurate_route_ends():
     net = next(n for n in enumerate_networks(2) if n.name == "R | C1 | C2")
     fast = solve_network(net, POINT, starts=3)
     accurate = solve_network(net, POINT, starts=3, explore_route="hybrid", explorer="ipopt")
-    # the mixed explorer solves each corner twice (SLSQP and IPOPT), then polishes
-    assert fast.polished and fast.explore_route == "fast" and fast.n_solves == accurate.n_solves + fast.corners + 1
+    # the mixed explorer: SLSQP from every start, IPOPT again from those SLSQP did not finish, one polish
+    assert fast.polished and fast.explore_route == "fast"
+    assert accurate.n_solves + 1 <= fast.n_solves <= 2 * accurate.n_solves + 1
     assert fast.explorer == "mixed" and accurate.explorer == "ipopt"
     assert not accurate.polished
     assert fast.feasible and accurate.feasible

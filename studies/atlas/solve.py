@@ -177,14 +177,14 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
         SuspensionProblem(network.name, replace(table2, route=explore_route))
     if explorer not in EXPLORERS:
         raise InputError(f"explorer must be one of {', '.join(EXPLORERS)}, got {explorer!r}")
-    ipopt, local = get_solver("ipopt"), get_solver("slsqp" if explorer == "mixed" else explorer)
+    local = "slsqp" if explorer == "mixed" else explorer
+    options = {"slsqp": SLSQP_OPTIONS, "ipopt": {}}
     labelled = start_points(problem, starts, seed)
     labels, results, errors, dropped = [], [], [], []
 
     def attempt(solver, prob, label, x):
         try:
-            results.append(solver(prob, x0=x, budget=max_iter, seed=seed,
-                                  **(SLSQP_OPTIONS if solver is not ipopt else {})))
+            results.append(get_solver(solver)(prob, x0=x, budget=max_iter, seed=seed, **options[solver]))
             labels.append(label)
         except np.linalg.LinAlgError as exc:
             # an evaluator bug at IPOPT's end point: kept with the start that reproduces it and
@@ -198,7 +198,7 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
         start_of = dict(labelled)
         for label, r in list(zip(labels, results)):
             if r.status not in slsqp.FINISHED:
-                attempt(ipopt, explore, f"{label}/ipopt", start_of[label])
+                attempt("ipopt", explore, f"{label}/ipopt", start_of[label])
     if not results:
         raise RuntimeError(f"{network.name}: the evaluator failed at every start: {errors}")
     outside = sum(not _trusted(table2, table2.values(r.x)) for r in results)
@@ -212,13 +212,13 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
             # graph saves building the accurate route, and a KKT point inside the band is one of both;
             # one that left the band is dropped (its evaluations stay counted) for the accurate polish
             n_before = len(results)
-            attempt(ipopt, explore, label, x)
+            attempt("ipopt", explore, label, x)
             accurate_route = len(results) == n_before or not _trusted(table2, table2.values(results[-1].x))
             if accurate_route and len(results) > n_before:
                 dropped.append(results.pop())
                 labels.pop()
         if accurate_route:
-            attempt(ipopt, problem, label, x)
+            attempt("ipopt", problem, label, x)
     # the polish wins a tie
     i_best = min(range(len(results)), key=lambda i: (_rank(results[i]), not labels[i].endswith("+polish")))
     best = results[i_best]
