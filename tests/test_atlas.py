@@ -248,3 +248,18 @@ def test_cli_lists_the_two_resistor_set(capsys):
     counts = network_counts(3)
     assert listed["count"] == sum(v for (r, l, c), v in counts.items() if 1 <= r <= 2 and l + c <= 2)
     assert {d["n_R"] for d in listed["networks"]} == {1, 2}
+
+
+def test_the_smallest_section_states_each_degree():
+    from studies.report.atlas import smallest_section
+
+    rows = [{"degree": 1, "bound_J": 0.819438, "attains": True, "name": "R + C1", "n_elements": 2, "J": 0.8194386,
+             "gap": 6e-7},
+            {"degree": 2, "bound_J": 0.804057, "attains": False, "name": "C1 + (R | L1)", "n_elements": 3,
+             "J": 0.804258, "gap": 0.00025}]
+    text = smallest_section({"wide": {"settings": {"max_resistors": 2, "max_reactive": 4}, "smallest": rows,
+                                      "files": {"png": "atlas_wide/atlas_smallest.png"}}})
+    assert "| 1 | 0.819438 | yes | R + C1 | 2 | 0.819439 | +0.0001% |" in text
+    assert "C1 + (R \\| L1)" in text and "stays above it by 0.025% (n = 2)" in text
+    assert "Degrees attained: 1;" in text and "atlas_smallest.png" in text
+    assert smallest_section(None) == ""
