@@ -263,3 +263,24 @@ def test_the_smallest_section_states_each_degree():
     assert "C1 + (R \\| L1)" in text and "stays above it by 0.025% (n = 2)" in text
     assert "Degrees attained: 1;" in text and "atlas_smallest.png" in text
     assert smallest_section(None) == ""
+
+
+def test_the_study_section_finds_the_smallest_network_from_the_atlas_and_bound_sections(tmp_path):
+    from studies import study
+    from studies.report import render
+
+    wide = POINT.replace(box="wide")
+    nets = [{"name": "R", "netlist": "a-b:R", "n_R": 1, "n_L": 0, "n_C": 0, "feasible": True, "J": 0.896,
+             "values": {"R": 1e-3}},
+            {"name": "R + C1", "netlist": "a-c:R c-b:C1", "n_R": 1, "n_L": 0, "n_C": 1, "feasible": True,
+             "J": 0.81944, "values": {"R": 6e-4, "C1": 419.0}}]
+    atlas = {"operating_point": wide.to_dict(), "networks": nets, "z0_star": {"J": 0.896},
+             "settings": {"max_reactive": 1, "max_resistors": 1}}
+    bound = {"operating_point": POINT.to_dict(),
+             "degrees": [{"n": 0, "J": 0.896, "active": False}, {"n": 1, "J": 0.819438, "active": False}]}
+    s = study.Study(tmp_path, "quick", POINT, False, {"atlas": {"wide": atlas}, "bound": {"runs": [bound]}})
+    section = study.section_smallest(s)
+    (row,) = section["wide"]["smallest"]
+    assert row["degree"] == 1 and row["attains"] and row["name"] == "R + C1"
+    assert (tmp_path / section["wide"]["files"]["png"]).stat().st_size > 0
+    assert "| 1 | 0.819438 | yes | R + C1 | 2 |" in render({"smallest": section}, full=False)

@@ -267,6 +267,7 @@ def plot_elements(atlas: dict, path, bound: dict | None = None) -> Path:
                  "size and resistors (J above the frame not drawn)", fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130)
     return Path(path)
 
