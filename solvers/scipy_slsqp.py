@@ -1,48 +1,140 @@
-"""SciPy SLSQP with the exact CasADi gradient (``problem.gradient``).
+"""SciPy SLSQP with exact CasADi derivatives, on one of two routes.
 
-``g(x) <= 0`` enters as the inequality ``-g(x) >= 0`` with its exact Jacobian; the box as
-``bounds``. f and g at one point cost one evaluation, df and dg one gradient (memoised).
-Undefined points get the finite stand-in ``1e30`` for f and every g, and zero derivatives.
+``route="problem"`` (default, what the bench runs): f and g through ``problem.evaluate`` and their
+derivatives through ``problem.gradient``, so that a harness counts every call. ``g(x) <= 0`` enters
+as ``-g(x) >= 0`` with its exact Jacobian, the box as ``bounds``; undefined points get the finite
+stand-in :data:`BIG` for f and every g and zero derivatives. The result is the best point evaluated
+(``history`` holds ``(n_evals, best feasible f)``); ``budget`` is the evaluation budget (default
+``1000 * dim``, also SLSQP's iteration limit).
 
-Defaults: ``ftol=1e-10``, ``g_margin=1e-9`` (the constraints are ``g <= -g_margin``: SLSQP
-lands on an active constraint to rounding, often 1e-15 outside, which the problem's strict check
-rejects); ``maxiter = budget`` (SLSQP's iterations; the harness counts the
-evaluations); ``x0`` = box centre; ``seed`` is only recorded (SLSQP is deterministic).
-``history`` holds ``(n_evals, best feasible f)``.
+``route="casadi"`` (the atlas's explorer of many starts): ``[f; g]`` and its Jacobian from
+``problem.casadi_nlp()``, one compiled CasADi function each with buffered calls (no argument
+conversion per call, which costs more than a small problem's evaluation); where ``[f; g]`` has no
+value SLSQP reads :data:`BIG` and backs off. The end point is re-evaluated by ``problem.evaluate``;
+the CasADi calls are recorded on ``problem.counter``. ``budget`` is SLSQP's iteration limit (default
+100). An active-set SQP keeps the box exactly, so on small problems whose optima sit on many
+bounds it needs fewer and cheaper iterations than an interior-point method; an IPOPT polish
+makes the final point a KKT point to tight tolerance.
+
+Defaults: ``ftol=1e-10``, ``g_margin=1e-9`` (SLSQP solves ``g <= -g_margin``: it ends on its active
+constraints to rounding, often 1e-15 outside, which a strict ``g <= 0`` check rejects); ``x0`` = box
+centre; ``seed`` is only recorded (SLSQP is deterministic).
+
+Examples
+--------
+>>> import casadi as ca
+>>> from solvers import FunctionProblem
+>>> def nlp():
+...     x = ca.MX.sym("x", 2)
+...     return x, (x[0] - 2) ** 2 + (x[1] - 1) ** 2, x[0] + x[1] - 2
+>>> p = FunctionProblem(lambda x: float((x[0] - 2) ** 2 + (x[1] - 1) ** 2), [-5, -5], [5, 5],
+...                     constraints=lambda x: [x[0] + x[1] - 2], n_constraints=1, casadi=nlp)
+>>> r = solve(p, x0=[0.0, 0.0], route="casadi")
+>>> [round(float(v), 6) for v in r.x], r.feasible
+([1.5, 0.5], True)
 """
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
-from ._tracking import Gradients, Tracker, eval_budget, merged_options, scipy_functions, start_point
+from ._tracking import BIG, Gradients, Tracker, eval_budget, merged_options, scipy_functions, start_point
+from .errors import SolverInputError
+from .problem import solver_cache
+from .result import Result
 
 #: (distribution, import name) of the library, for ``hmdv bench --list-solvers``
 LIBRARY = ("scipy", "scipy")
-DEFAULTS = dict(ftol=1e-10, g_margin=1e-9)
+DEFAULTS = dict(ftol=1e-10, g_margin=1e-9, route="problem")
+ROUTES = ("problem", "casadi")
+#: the compiled route's iteration limit when no budget is given
+DEFAULT_ITERATIONS = 100
+#: the statuses of a finished solve: converged, or nothing to do (no value at the start); the others
+#: (a failed line search, incompatible linearised constraints, the iteration limit) stopped short
+CONVERGED = "Optimization terminated successfully"
+NO_VALUE = "no value at the start"
+FINISHED = (CONVERGED, NO_VALUE)
 
 
-def solve(problem, x0=None, budget=None, seed=0, **options):
-    """Minimise ``problem`` with ``scipy.optimize.minimize(method="SLSQP")`` and exact gradients.
+class _Functions:
+    """``[f; g]`` and its Jacobian at the last point asked for (SLSQP asks for f and g, and for their
+    derivatives, separately at the same point), through CasADi's buffered calls: no argument
+    conversion per call, which would cost more than a small problem's evaluation."""
+
+    def __init__(self, problem):
+        import casadi as ca
+
+        nlp = problem.casadi_nlp()
+        if nlp is None:
+            raise SolverInputError(f"problem {problem.name!r} has no casadi_nlp(); SLSQP needs one")
+        xs, f, g = nlp
+        fg = ca.vertcat(f, g) if problem.n_constraints else f
+        self.size, n = 1 + problem.n_constraints, problem.dim
+        self._x = np.zeros(n)
+        self._value, self._jac = np.zeros(self.size), np.zeros((n, self.size))   # column-major result
+        self._calls = []
+        for fn, out in ((ca.Function("slsqp_fg", [xs], [fg]), self._value),
+                        (ca.Function("slsqp_jac", [xs], [ca.densify(ca.jacobian(fg, xs))]), self._jac)):
+            buf, run = fn.buffer()
+            buf.set_arg(0, memoryview(self._x))
+            buf.set_res(0, memoryview(out.reshape(-1)))
+            self._calls.append((buf, run))   # the buffer must outlive its runs
+        self._keys = [None, None]
+        self._kept = [None, None]
+        self.n_values = self.n_jacobians = 0
+
+    def _get(self, which: int, x) -> np.ndarray:
+        key = x.tobytes()
+        if key != self._keys[which]:
+            self._x[:] = x
+            self._calls[which][1]()
+            out = self._value.copy() if which == 0 else self._jac.T.copy()
+            if which == 0:
+                self.n_values += 1
+                out = out if np.all(np.isfinite(out)) else np.full(self.size, BIG)
+            else:
+                self.n_jacobians += 1
+                out = np.where(np.isfinite(out), out, 0.0)
+            self._keys[which], self._kept[which] = key, out
+        return self._kept[which]
+
+    def at(self, x) -> np.ndarray:
+        return self._get(0, x)
+
+    def jac(self, x) -> np.ndarray:
+        return self._get(1, x)
+
+
+def solve(problem, x0=None, budget=None, seed=0, **options) -> Result:
+    """Minimise ``problem`` with ``scipy.optimize.minimize(method="SLSQP")`` and exact derivatives.
 
     Parameters
     ----------
     problem : Problem
-        With ``gradient``.
+        With ``gradient`` (route ``"problem"``) or ``casadi_nlp()`` (route ``"casadi"``).
     x0 : array_like, optional
+        Start (default: box centre; projected into the box).
     budget : int, optional
-        SLSQP's iteration limit (default ``1000 * dim``).
+        Evaluations (route ``"problem"``) or SLSQP iterations (route ``"casadi"``).
     seed : int
         Recorded only.
     **options
-        ``ftol``, ``g_margin``.
+        ``ftol``, ``g_margin``, ``route``.
 
     Returns
     -------
     Result
     """
+    opts = merged_options("slsqp", DEFAULTS, options)
+    if opts["route"] not in ROUTES:
+        raise SolverInputError(f"slsqp route must be one of {', '.join(ROUTES)}, got {opts['route']!r}")
+    return (_solve_compiled if opts["route"] == "casadi" else _solve_counted)(problem, x0, budget, seed, opts)
+
+
+def _solve_counted(problem, x0, budget, seed, opts) -> Result:
     from scipy.optimize import minimize
 
-    opts = merged_options("slsqp", DEFAULTS, options)
     budget = eval_budget(problem, budget)
     tracker = Tracker(problem, budget, memo=64)
     fun, g = scipy_functions(problem, tracker)
@@ -55,3 +147,34 @@ def solve(problem, x0=None, budget=None, seed=0, **options):
                    options={"maxiter": budget, "ftol": opts["ftol"]})
     return tracker.result("slsqp", str(res.message), seed, {**opts, "budget": budget},
                           n_grad_evals=grads.n, info={"nit": int(res.get("nit", 0))})
+
+
+def _solve_compiled(problem, x0, budget, seed, opts) -> Result:
+    from scipy.optimize import minimize
+
+    t0 = time.perf_counter()
+    cache = solver_cache(problem)
+    if "slsqp" not in cache:
+        cache["slsqp"] = _Functions(problem)
+    fns = cache["slsqp"]
+    n_values, n_jacobians = fns.n_values, fns.n_jacobians
+    x_start = start_point(problem, x0)
+    constraints = []
+    if problem.n_constraints:
+        margin = float(opts["g_margin"])
+        constraints = [{"type": "ineq", "fun": lambda x: -fns.at(x)[1:] - margin, "jac": lambda x: -fns.jac(x)[1:]}]
+    if np.all(fns.at(x_start) == BIG):
+        # no value at the start: there is no direction to take (as IPOPT's Invalid_Number_Detected)
+        x, status, nit = x_start, NO_VALUE, 0
+    else:
+        out = minimize(lambda x: fns.at(x)[0], x_start, jac=lambda x: fns.jac(x)[0], method="SLSQP",
+                       bounds=list(zip(problem.lower, problem.upper)), constraints=constraints,
+                       options={"maxiter": int(budget or DEFAULT_ITERATIONS), "ftol": opts["ftol"]})
+        x, status, nit = np.asarray(out.x, float), str(out.message), int(out.nit)
+    x = np.clip(np.where(np.isfinite(x), x, x_start), problem.lower, problem.upper)
+    n_f, n_grad = fns.n_values - n_values, fns.n_jacobians - n_jacobians
+    problem.counter.record(n_f, n_grad)  # evaluated inside CasADi, not via evaluate()
+    ev = problem.evaluate(x)
+    return Result(x=x, f=float(ev.f), g=np.asarray(ev.g, float), feasible=ev.feasible, n_evals=n_f + 1,
+                  n_grad_evals=n_grad, wall_s=time.perf_counter() - t0, status=status, options=opts,
+                  solver="slsqp", seed=seed, info={"iter_count": nit, "x0": x_start.tolist()})

@@ -39,6 +39,8 @@ from . import analyses as an
 from . import bench
 from . import table2 as t2
 from .atlas import run_atlas
+from .atlas.output import plot_elements
+from .atlas.smallest import bound_by_degree, smallest_networks
 from .bound import run_bound
 from .budget import Budget
 from .cluster import SharedCluster
@@ -68,6 +70,10 @@ def _analyses_text(b: dict) -> str:
     return (f"speed sweep at {', '.join(f'{v:g}' for v in sw['speeds'])} m/s with {sw['n_starts']} starts, "
             f"{b['frequency_responses']['n_freq']} frequencies, {sm['n']}x{sm['n']} sensitivity maps "
             f"({sm['n_r']} R values), {td['duration_s']:g} s simulations at dt = {td['dt_s']:g} s")
+
+
+def _resistors(r: int) -> str:
+    return "one resistor" if r == 1 else f"1 to {r} resistors"
 
 
 def _bench_text(b: dict) -> str:
@@ -112,10 +118,12 @@ BUDGETS = {
                      {"points": 30, "n_starts": 2, "anchor_starts": 8, "networks": list(PRESETS)},
                      _pareto_text, alone="hmdv pareto --all --points 30"),
     "analyses": Budget(an.BUDGETS["quick"], an.BUDGETS["full"], _analyses_text),
-    "atlas": Budget({"max_reactive": 3, "starts": 2}, {"max_reactive": 4, "starts": 16},
-                    lambda b: f"every network of one resistor and at most {b['max_reactive']} reactive elements in the "
-                              f"paper's and the wide box, {b['starts']} Sobol starts per network besides the corners",
-                    alone="hmdv atlas --max-reactive 4 [--box wide]"),
+    "atlas": Budget({"max_reactive": 3, "max_resistors": 1, "starts": 2},
+                    {"max_reactive": 4, "max_resistors": 2, "starts": 16},
+                    lambda b: f"every network of {_resistors(b['max_resistors'])} and at most {b['max_reactive']} "
+                              f"reactive elements in the paper's and the wide box, {b['starts']} Sobol starts per "
+                              "network besides the corners",
+                    alone="hmdv atlas --max-reactive 4 --max-resistors 2 [--box wide]"),
     "bound": Budget({"max_degree": 3, "starts": 8, "speeds": None},
                     {"max_degree": 6, "starts": 16, "speeds": [10.0, 20.0, 30.0]},
                     lambda b: f"degrees 0..{b['max_degree']}, {b['starts']} random starts per degree and branch, "
@@ -281,6 +289,21 @@ def section_bound(s: Study) -> dict:
     return _relative({"runs": runs}, s.out)
 
 
+def section_smallest(s: Study) -> dict:
+    """The smallest atlas network of each bound degree, per box, from the atlas and bound sections."""
+    runs = (s.results.get("bound") or {}).get("runs") or []
+    bound = next((r for r in runs if r["operating_point"]["speed_m_s"] == s.point.speed_m_s), None)
+    out = {}
+    for box, atlas in (s.results.get("atlas") or {}).items():
+        if bound is None or not isinstance(atlas, dict) or "networks" not in atlas:
+            continue
+        J = bound_by_degree(bound, OperatingPoint.from_dict(atlas["operating_point"]))
+        png = plot_elements(atlas, s.out / ("atlas" if box == "paper" else f"atlas_{box}") / "atlas_smallest.png", J)
+        out[box] = {"bound_by_degree": J, "settings": atlas["settings"], "files": {"png": str(png)},
+                    "smallest": [x.to_dict() for x in smallest_networks(atlas["networks"], J)]}
+    return _relative(out, s.out)
+
+
 def section_synthesis(s: Study) -> dict:
     """The bound's circuits (:mod:`studies.synthesis`): every optimum of the bound section, synthesised."""
     runs = [r for r in (s.results.get("bound") or {}).get("runs", []) if isinstance(r, dict)]
@@ -323,6 +346,7 @@ SECTIONS = (
     ("analyses", section_analyses),
     ("atlas", section_atlas),
     ("bound", section_bound),
+    ("smallest", section_smallest),
     ("synthesis", section_synthesis),
     ("limit", section_limit),
     ("motor", section_motor),

@@ -116,7 +116,7 @@ def test_numbers_outside_a_range_are_refused():
 
 @pytest.mark.parametrize("argv, named", [
     (["bound", "--max-degree", "99"], "--max-degree: must be from 0 to 10"),
-    (["atlas", "--max-reactive", "9"], "--max-reactive: must be from 0 to 4"),
+    (["atlas", "--max-reactive", "9"], "--max-reactive: must be from 0 to 5"),
     (["atlas", "--starts", "100000"], "--starts"),
     (["bound", "--speed", "10,-5"], "--speed"),
     (["pareto", "--all", "--points", "1"], "--points"),

@@ -65,7 +65,7 @@ def test_the_budget_line_sits_under_the_heading_and_names_the_full_command():
 def test_every_section_of_the_report_gets_its_budget_line():
     atlas = {"budget": study.BUDGETS["atlas"].record("quick"), "paper": None}
     text = render({"atlas": atlas, "calibration": None}, full=False)
-    heading = "# Topology atlas: every network of one resistor and a few reactive elements"
+    heading = "# Topology atlas: every network of a few resistors and reactive elements"
     assert f"{heading}\n\n*Budget: quick (the default): every network of one resistor and at most 3" in text
     assert "| atlas | quick |" in text and "| calibration |" not in text
     names = {name for name, _ in study.SECTIONS}

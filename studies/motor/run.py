@@ -34,7 +34,7 @@ from formulations.problems.retuned import best_damper
 
 from ..atlas import engine
 from ..atlas.record import result_key
-from ..atlas.solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, MAX_ITER
+from ..atlas.solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, EXPLORER, MAX_ITER
 from ..atlas.store import AtlasStore
 from ..bound.engine import run_bound
 from ..cluster import LOCAL_WORKERS, start_local_cluster
@@ -163,7 +163,7 @@ def run_motor(quick: bool = False, starts: int | None = None, point: OperatingPo
         raise InputError(f"boxes must be some of {', '.join(BOXES)}, got {', '.join(map(str, boxes)) or 'none'}")
     settings = {"starts": starts, "seed": int(seed), "max_iter": int(max_iter), "max_reactive": MAX_REACTIVE,
                 "explore_route": EXPLORE_ROUTE, "boxes": list(boxes), "bound_starts": bound_starts,
-                "atlas_with_coil": bool(atlas_with_coil)}
+                "atlas_with_coil": bool(atlas_with_coil), "explorer": EXPLORER}
     known, reuse = known or {}, reuse or {}
     out = Path(out_dir)
     store = MotorStore(out / "motor.jsonl")
@@ -216,12 +216,13 @@ def _solve_point(g: GridPoint, base: OperatingPoint, settings: dict, scheduler, 
     t0 = time.perf_counter()
     known, reuse = known or {}, reuse or {}
     paper = g.point(base, "paper")
+    explorer = settings.get("explorer", "ipopt")
     args = (settings["starts"], settings["seed"], settings["max_iter"], settings["explore_route"])
-    cands = [known.get("Z0*") or _z0_star(paper), known.get("nine") or _best_of_nine(paper, args, scheduler, out)]
+    cands = [known.get("Z0*") or _z0_star(paper), known.get("nine") or _best_of_nine(paper, args, scheduler, out, explorer)]
     for box in BOXES:
         kind, pt = f"atlas-{box}", g.point(base, box)
         store = AtlasStore(out / kind / "atlas.jsonl")
-        keys = [result_key(n.name, pt, *args) for n in enumerate_networks(settings["max_reactive"])]
+        keys = [result_key(n.name, pt, *args, explorer) for n in enumerate_networks(settings["max_reactive"])]
         had = sum(k in store for k in keys)
         sources = [Path(d) / "atlas.jsonl" for d in reuse.get(kind, ())]
         copy_records(sources, store, lambda r: r.point.key() == pt.key())
@@ -232,7 +233,7 @@ def _solve_point(g: GridPoint, base: OperatingPoint, settings: dict, scheduler, 
             continue
         res = engine.run_atlas(max_reactive=settings["max_reactive"], starts=args[0], point=pt, scheduler=scheduler,
                                out_dir=out / kind, progress=progress, seed=args[1], max_iter=args[2],
-                               write=False, explore_route=args[3])
+                               write=False, explore_route=args[3], explorer=explorer)
         cand = _candidate(kind, res.ranked()[0], pt)
         if read:
             text = f"{read} of {len(keys)} networks read from {', '.join(map(str, sources))}"
@@ -241,13 +242,14 @@ def _solve_point(g: GridPoint, base: OperatingPoint, settings: dict, scheduler, 
     return MotorRow(g, paper, tuple(cands), settings, time.perf_counter() - t0)
 
 
-def _best_of_nine(paper: OperatingPoint, args, scheduler, out: Path) -> Candidate:
+def _best_of_nine(paper: OperatingPoint, args, scheduler, out: Path, explorer: str) -> Candidate:
     """The paper's nine, checkpointed per network like the atlas, solved at ``paper``; the best of them."""
     nine = [preset_network(n) for n in PRESETS]
     store = AtlasStore(out / "nine.jsonl")
-    key = {n.name: result_key(n.name, paper, *args) for n in nine}
+    key = {n.name: result_key(n.name, paper, *args, explorer) for n in nine}
     todo = [n for n in nine if key[n.name] not in store]
-    for res in engine._results(todo, (paper,) + args, scheduler, {}):
+    for res in engine.solve_networks(todo, paper, starts=args[0], seed=args[1], max_iter=args[2],
+                                     explore_route=args[3], explorer=explorer, scheduler=scheduler):
         store.add(res)
     return _candidate("nine", min((store.get(key[n.name]) for n in nine), key=_rank), paper)
 

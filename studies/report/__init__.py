@@ -8,7 +8,7 @@ renders the paper-facing sections, :mod:`.analyses` the Section-4 analyses, and
 from __future__ import annotations
 
 from .analyses import analyses_section
-from .atlas import atlas_section
+from .atlas import atlas_section, smallest_section
 from .bound import bound_section
 from .common import with_budget
 from .conclusions import conclusions
@@ -43,6 +43,7 @@ def render(results: dict, full: bool) -> str:
         ("analyses", analyses_section(results.get("analyses"))),
         ("atlas", atlas_section(results.get("atlas"))),
         ("bound", bound_section(results.get("bound"))),
+        ("smallest", smallest_section(results.get("smallest"))),
         ("synthesis", synthesis_section(results.get("synthesis"))),
         ("limit", limit_section(results.get("limit"))),
         ("motor", motor_section(results.get("motor"))),
