@@ -167,7 +167,7 @@ def synthesise(num, den, kind: str = "admittance", **options) -> Realisation:
 
     >>> r = synthesise([1, 0], [1, 1])
     >>> r.name, sorted((k, round(v, 6)) for k, v in r.values.items()), r.max_rel_error < 1e-9
-    ('R + C1', [('C1', 1.0), ('R', 1.0)], True)
+    ('C1 + R', [('C1', 1.0), ('R', 1.0)], True)
     """
     return synthesise_all(num, den, kind, **options).best
 

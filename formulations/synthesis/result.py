@@ -107,7 +107,7 @@ class Synthesis:
     >>> from formulations.synthesis import synthesise_all
     >>> s = synthesise_all([1, 3], [1, 2])          # Y = (s + 3) / (s + 2)
     >>> s.best.name, sorted(s.to_dict())[:3]
-    ('R1 | (R2 + L1)', ['kind', 'positive_real', 'positive_real_reason'])
+    ('(L1 + R1) | R2', ['kind', 'positive_real', 'positive_real_reason'])
     """
 
     target: object
