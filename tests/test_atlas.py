@@ -216,15 +216,17 @@ def test_the_smallest_network_of_each_degree_by_hand():
         return {"name": name, "netlist": name, "J": J, "feasible": feasible, "values": {"R": 1.0}, "n_R": n_R,
                 "n_L": n_L, "n_C": n_C}
 
-    nets = [net("big", 0.80000, 1, 2, 2), net("two-R", 0.80001, 2, 1, 1), net("one-R", 0.800079, 1, 2, 1),
+    nets = [net("big", 0.79990, 1, 2, 2), net("two-R", 0.80001, 2, 1, 1), net("three-R", 0.800079, 3, 0, 1),
             net("small", 0.8100, 1, 0, 1), net("infeasible", 0.5, 1, 0, 1, feasible=False)]
     out = {x.degree: x for x in smallest_networks(nets, {0: 0.9, 1: 0.81, 2: 0.80, 3: 0.79})}
     assert set(out) == {1, 2, 3}                                  # degree 0 is the damper itself
     assert out[1].name == "small" and out[1].attains and out[1].n_elements == 2
-    # within 1e-4 of 0.80: big (5 elements), two-R and one-R (4 elements each): fewest resistors wins
-    assert out[2].name == "one-R" and out[2].attains and out[2].gap == pytest.approx(0.000079 / 0.80, rel=1e-6)
-    # nothing within 1e-4 of 0.79: the closest network and its gap
-    assert not out[3].attains and out[3].name == "big" and out[3].gap == pytest.approx(0.01 / 0.79)
+    # within 1e-4 of 0.80 with at most two reactive elements: two-R and three-R (4 elements each), the
+    # fewest resistors wins; big passes below 0.80 with four reactive elements: it exceeds the bound of
+    # degree 2, it does not attain it
+    assert out[2].name == "two-R" and out[2].attains and out[2].gap == pytest.approx(0.00001 / 0.80, rel=1e-6)
+    # nothing of at most three reactive elements within 1e-4 of 0.79: the closest such network and its gap
+    assert not out[3].attains and out[3].name == "two-R" and out[3].gap == pytest.approx(0.01001 / 0.79, rel=1e-6)
 
 
 def test_a_bound_of_another_operating_point_is_refused(tmp_path, capsys):

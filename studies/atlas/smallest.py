@@ -3,9 +3,11 @@
 The passive bound of degree n (:func:`studies.run_bound`) is the best J of any positive-real
 admittance of McMillan degree at most n, so no passive network of n reactive elements does
 better. For each degree n >= 1 the *smallest* atlas network that attains it is the feasible
-network whose optimum is within :data:`ATTAIN_RTOL` (relative) of the bound, with the fewest
-elements, then the fewest resistors (then the least J, then the name); where none does, the
-network closest to the bound (least J) and its remaining gap are given instead.
+network of at most n reactive elements whose optimum is within :data:`ATTAIN_RTOL` (relative) of
+the bound, with the fewest elements, then the fewest resistors (then the least J, then the name);
+where none does, the network of at most n reactive elements closest to the bound (least J) and its
+remaining gap are given instead. A network of more reactive elements may pass below the bound of
+n (its degree is higher): it does not attain that bound, it exceeds it, and is not considered.
 """
 from __future__ import annotations
 
@@ -24,7 +26,8 @@ ATTAIN_RTOL = 1e-4
 class Smallest:
     """The smallest network attaining the bound of ``degree`` (``attains``), or the closest one.
 
-    ``gap`` is J / bound - 1 of the network given (negative: the bound's search missed an optimum).
+    ``gap`` is J / bound - 1 of the network given (negative beyond the solvers' tolerance would mean that
+    the bound's search missed an optimum: the network has at most ``degree`` reactive elements).
     """
 
     degree: int
@@ -92,8 +95,10 @@ def smallest_networks(networks, bound_J: dict) -> tuple[Smallest, ...]:
     --------
     >>> nets = [{"name": "R | C1", "netlist": "a-b:R a-b:C1", "feasible": True, "J": 0.82, "values": {},
     ...          "n_L": 0, "n_C": 1}]
+    >>> nets.append({"name": "C1 + (R | L1)", "netlist": "a-c:C1 c-b:R c-b:L1", "feasible": True, "J": 0.81,
+    ...              "values": {}, "n_L": 1, "n_C": 1})
     >>> [(x.degree, x.attains, x.name) for x in smallest_networks(nets, {1: 0.82, 2: 0.80})]
-    [(1, True, 'R | C1'), (2, False, 'R | C1')]
+    [(1, True, 'R | C1'), (2, False, 'C1 + (R | L1)')]
     """
     feasible = [r for r in networks if r.get("feasible") and r.get("J") is not None]
     size = lambda r: (int(r.get("n_R", 1)) + int(r["n_L"]) + int(r["n_C"]), int(r.get("n_R", 1)))
@@ -101,10 +106,11 @@ def smallest_networks(networks, bound_J: dict) -> tuple[Smallest, ...]:
     for n, J_bound in sorted(bound_J.items()):
         if n < 1:
             continue
-        attaining = [r for r in feasible if r["J"] <= J_bound * (1 + ATTAIN_RTOL)]
+        of_degree = [r for r in feasible if int(r["n_L"]) + int(r["n_C"]) <= n]
+        attaining = [r for r in of_degree if r["J"] <= J_bound * (1 + ATTAIN_RTOL)]
         pick = min(attaining, key=lambda r: (*size(r), r["J"], r["name"]), default=None)
         if pick is None:
-            pick = min(feasible, key=lambda r: (r["J"], r["name"]), default=None)
+            pick = min(of_degree, key=lambda r: (r["J"], r["name"]), default=None)
         if pick is None:
             out.append(Smallest(n, J_bound, False, None, None, None, {}, None, None, None, None))
             continue

@@ -86,9 +86,9 @@ def smallest_section(section: dict | None) -> str:
     if not section:
         return ""
     lines = ["# The smallest network of each bound degree", "",
-             "For each McMillan degree n, the atlas network with the fewest elements (then the fewest resistors) "
-             "whose optimum is within 1e-4 (relative) of the passive bound of degree n; where none is, the "
-             "closest network and its remaining gap.", ""]
+             "For each McMillan degree n, the atlas network of at most n reactive elements with the fewest "
+             "elements (then the fewest resistors) whose optimum is within 1e-4 (relative) of the passive bound "
+             "of degree n; where none is, the closest such network and its remaining gap.", ""]
     for box in BOXES:
         part = section.get(box)
         if not part:
