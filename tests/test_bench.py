@@ -25,6 +25,17 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "docs" / "examples" / "random_search.py"
 
 
+def test_the_readme_shows_the_example_solver_as_the_tests_run_it():
+    """The README's "Bring your own optimiser" block is the example file's code (its docstring aside)."""
+    import re
+
+    readme = (ROOT / "README.md").read_text()
+    block = re.search(r"^## Bring your own optimiser\n.*?^```python\n(.*?)^```$", readme, flags=re.M | re.S).group(1)
+    text = EXAMPLE.read_text()
+    code = text[text.index('"""', 3) + 3:].lstrip("\n")
+    assert block == code
+
+
 # ---------------------------------------------------------------- small problems, counted independently
 class Counted:
     """A problem whose own calls are counted by the test, not by the code under test."""

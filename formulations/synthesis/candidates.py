@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from formulations.atlas import enumerate_networks
-from formulations.atlas.enumerate import MAX_REACTIVE, bridge_trees, series_parallel_trees
+from formulations.atlas.enumerate import bridge_trees, series_parallel_trees
 from formulations.atlas.names import name, netlist_text
 from formulations.atlas.tree import irreducible
 
@@ -31,10 +31,18 @@ class Candidate:
     n_reactive: int
 
 
+#: the largest degree whose one-resistor atlas networks are tried: Atlas II goes to five reactive elements,
+#: but fitting its 828 irreducible one-resistor networks of five took the synthesis of the degree-5 bound
+#: optimum from 2.3 s to 653 s (at load 5), and none matched; a degree-5 function goes from the preamble
+#: to Bott-Duffin as before
+ATLAS_MAX_DEGREE = 4
+
+
 @lru_cache(maxsize=None)
 def atlas_candidates(degree: int) -> tuple[Candidate, ...]:
-    """The irreducible atlas networks with ``degree`` reactive elements (none above the atlas's four)."""
-    if not 0 < degree <= MAX_REACTIVE:
+    """The irreducible one-resistor atlas networks with ``degree`` reactive elements (none above
+    :data:`ATLAS_MAX_DEGREE`)."""
+    if not 0 < degree <= ATLAS_MAX_DEGREE:
         return ()
     return tuple(Candidate(n.name, n.netlist, 1, n.n_L + n.n_C) for n in enumerate_networks(degree)
                  if n.irreducible and n.n_L + n.n_C == degree)
@@ -62,4 +70,4 @@ def default_candidates(degree: int) -> tuple[Candidate, ...]:
     return atlas_candidates(degree) + (biquadratic_candidates() if degree == 2 else ())
 
 
-__all__ = ["BIQUADRATIC_COUNTS", "BIQUADRATIC_EFFORT", "Candidate", "atlas_candidates", "biquadratic_candidates", "default_candidates"]
+__all__ = ["ATLAS_MAX_DEGREE", "BIQUADRATIC_COUNTS", "BIQUADRATIC_EFFORT", "Candidate", "atlas_candidates", "biquadratic_candidates", "default_candidates"]
