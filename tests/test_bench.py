@@ -260,6 +260,9 @@ def test_every_shipped_target_re_evaluates_to_its_J(suite):
         point = OperatingPoint.at(box=ElementBox.named(box))
         shipped = tg.load(suite, point)
         assert shipped, f"no targets shipped for {suite} in the {box} box"
+        # every problem is known: a target, or None for "no feasible point known" (left out of success rates)
+        missing = [p.name for p in bench.problems(suite) if p.name not in shipped]
+        assert not missing, (suite, box, missing[:5], len(missing))
         for p in bench.problems(suite):
             t = shipped.get(p.name)
             if t is None or t["values"] is None:
