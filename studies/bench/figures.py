@@ -23,9 +23,27 @@ def _panels(plt, n):
     return fig, np.atleast_1d(axes)
 
 
+#: line styles after the ten colours are used once each, so that every solver of a bench has its own line
+LINESTYLES = ("-", "--", ":", "-.")
+
+
+def line_styles(names) -> dict:
+    """``{solver: {"color", "linestyle"}}``: the same line for a solver in every panel and figure.
+
+    Examples
+    --------
+    >>> styles = line_styles([f"s{i}" for i in range(12)])
+    >>> styles["s0"], styles["s10"]
+    ({'color': 'C0', 'linestyle': '-'}, {'color': 'C0', 'linestyle': '--'})
+    """
+    return {s: {"color": f"C{i % 10}", "linestyle": LINESTYLES[(i // 10) % len(LINESTYLES)]}
+            for i, s in enumerate(dict.fromkeys(names))}
+
+
 def write_figures(records, refs, out_dir, title: str = "") -> dict:
     """``data_profile.png``, ``performance_profile.png`` and ``ecdf.png`` in ``out_dir``; their paths."""
     plt = _plt()
+    style = line_styles(r.solver for r in records)
     out_dir = Path(out_dir)
     out = {}
     kappa, tau = np.logspace(0, 4, 200), np.logspace(0, 3, 200)
@@ -35,7 +53,7 @@ def write_figures(records, refs, out_dir, title: str = "") -> dict:
         fig, axes = _panels(plt, len(ms.TOLERANCES))
         for ax, tol in zip(axes, ms.TOLERANCES):
             for s, ys in fn(records, refs, tol, xs).items():
-                ax.step(xs, ys, where="post", label=s)
+                ax.step(xs, ys, where="post", label=s, **style.get(s, {}))
             ax.set_xscale("log")
             ax.set_xlabel(xlabel)
             ax.set_title(f"tolerance {tol:g}")
@@ -49,7 +67,7 @@ def write_figures(records, refs, out_dir, title: str = "") -> dict:
     b = np.logspace(0, 4, 200)
     fig, ax = plt.subplots(figsize=(6, 4))
     for s, ys in ms.ecdf(records, refs, b).items():
-        ax.step(b, ys, where="post", label=s)
+        ax.step(b, ys, where="post", label=s, **style.get(s, {}))
     ax.set_xscale("log")
     ax.set_xlabel("evaluations / dimension")
     ax.set_ylabel("fraction of (problem, target, seed) reached")
@@ -62,4 +80,4 @@ def write_figures(records, refs, out_dir, title: str = "") -> dict:
     return out
 
 
-__all__ = ["write_figures"]
+__all__ = ["LINESTYLES", "line_styles", "write_figures"]
