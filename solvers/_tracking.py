@@ -174,3 +174,11 @@ def unit_box(problem):
     lo, hi = np.asarray(problem.lower, float), np.asarray(problem.upper, float)
     return (lambda u: lo + (hi - lo) * np.clip(np.asarray(u, float), 0.0, 1.0),
             lambda x: (np.asarray(x, float) - lo) / (hi - lo))
+
+
+def tracked(problem, budget, memo: int = 64):
+    """``(budget, tracker, fun, g)``: the evaluation budget, a :class:`Tracker` and the scipy-style
+    ``fun(x)``/``g(x)`` through it, the start of every wrapper of a scipy-style library."""
+    budget = eval_budget(problem, budget)
+    tracker = Tracker(problem, budget, memo=memo)
+    return (budget, tracker, *scipy_functions(problem, tracker))

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._tracking import Tracker, eval_budget, merged_options, scipy_functions, start_point
+from ._tracking import merged_options, start_point, tracked
 
 #: (distribution, import name) of the library, for ``hmdv bench --list-solvers``
 LIBRARY = ("nlopt", "nlopt")
@@ -24,9 +24,7 @@ def run_nlopt(name, algorithm, problem, x0, budget, seed, opts, configure=None):
     """One NLopt run of ``algorithm`` (an ``nlopt`` constant) on ``problem``; a :class:`Result`."""
     import nlopt
 
-    budget = eval_budget(problem, budget)
-    tracker = Tracker(problem, budget, memo=64)
-    fun, g = scipy_functions(problem, tracker)
+    budget, tracker, fun, g = tracked(problem, budget)
     n, m = problem.dim, problem.n_constraints
     nlopt.srand(int(seed))
     opt = nlopt.opt(algorithm, n)

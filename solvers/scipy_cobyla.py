@@ -17,7 +17,7 @@ import warnings
 
 import numpy as np
 
-from ._tracking import Tracker, eval_budget, merged_options, scipy_functions, start_point
+from ._tracking import merged_options, start_point, tracked
 
 #: (distribution, import name) of the library, for ``hmdv bench --list-solvers``
 LIBRARY = ("scipy", "scipy")
@@ -45,9 +45,7 @@ def solve(problem, x0=None, budget=None, seed=0, **options):
     from scipy.optimize import Bounds, NonlinearConstraint, minimize
 
     opts = merged_options("cobyla", DEFAULTS, options)
-    budget = eval_budget(problem, budget)
-    tracker = Tracker(problem, budget, memo=64)
-    f_box, g_box = scipy_functions(problem, tracker)
+    budget, tracker, f_box, g_box = tracked(problem, budget)
     lo, hi = np.asarray(problem.lower, float), np.asarray(problem.upper, float)
     fun = lambda x: f_box(np.clip(x, lo, hi))  # noqa: E731
     g = lambda x: g_box(np.clip(x, lo, hi))  # noqa: E731

@@ -15,7 +15,7 @@ import warnings
 
 import numpy as np
 
-from ._tracking import Tracker, eval_budget, merged_options, scipy_functions, start_point
+from ._tracking import merged_options, start_point, tracked
 
 #: (distribution, import name) of the library, for ``hmdv bench --list-solvers``
 LIBRARY = ("scipy", "scipy")
@@ -43,9 +43,7 @@ def solve(problem, x0=None, budget=None, seed=0, **options):
     from scipy.optimize import Bounds, NonlinearConstraint, minimize
 
     opts = merged_options("cobyqa", DEFAULTS, options)
-    budget = eval_budget(problem, budget)
-    tracker = Tracker(problem, budget, memo=64)
-    fun, g = scipy_functions(problem, tracker)
+    budget, tracker, fun, g = tracked(problem, budget)
     opts = dict(opts)
     cons = [NonlinearConstraint(g, -np.inf, -float(opts.pop("g_margin")))] if problem.n_constraints else []
     with warnings.catch_warnings():

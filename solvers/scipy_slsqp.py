@@ -39,7 +39,7 @@ import time
 
 import numpy as np
 
-from ._tracking import BIG, Gradients, Tracker, eval_budget, merged_options, scipy_functions, start_point
+from ._tracking import BIG, Gradients, merged_options, start_point, tracked
 from .errors import SolverInputError
 from .problem import solver_cache
 from .result import Result
@@ -135,9 +135,7 @@ def solve(problem, x0=None, budget=None, seed=0, **options) -> Result:
 def _solve_counted(problem, x0, budget, seed, opts) -> Result:
     from scipy.optimize import minimize
 
-    budget = eval_budget(problem, budget)
-    tracker = Tracker(problem, budget, memo=64)
-    fun, g = scipy_functions(problem, tracker)
+    budget, tracker, fun, g = tracked(problem, budget)
     grads = Gradients(problem, "slsqp")
     margin = float(opts["g_margin"])
     cons = ([{"type": "ineq", "fun": lambda x: -g(x) - margin, "jac": lambda x: -grads.dg(x)}]

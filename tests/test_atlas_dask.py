@@ -1,6 +1,7 @@
 """The atlas on a real Dask cluster started with the ``dask`` command-line tools on 127.0.0.1: the same
 results as the local run, and no network lost or written twice when a worker dies mid-run."""
 
+import contextlib
 import json
 import os
 import signal
@@ -30,8 +31,8 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def spawn(*argv):
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+def spawn(*argv, path=(ROOT,)):
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(map(str, path))}
     # a session of its own, so that the worker and its nanny die together
     return subprocess.Popen([DASK, *argv], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
@@ -50,14 +51,15 @@ def n_workers(address) -> int:
         return len(c.scheduler_info()["workers"])
 
 
-@pytest.fixture
-def cluster():
-    """A scheduler and two single-threaded worker processes; yields (address, [worker processes])."""
+@contextlib.contextmanager
+def real_cluster(path=(ROOT,)):
+    """A scheduler and two single-threaded worker processes whose ``PYTHONPATH`` is ``path``; yields
+    (address, [worker processes]) and kills them all on exit."""
     port = free_port()
     address = f"tcp://127.0.0.1:{port}"
-    procs = [spawn("scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard")]
+    procs = [spawn("scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard", path=path)]
     try:
-        workers = [spawn("worker", address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard")
+        workers = [spawn("worker", address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard", path=path)
                    for _ in range(2)]
         procs += workers
         deadline = time.monotonic() + START_TIMEOUT_S
@@ -73,6 +75,13 @@ def cluster():
     finally:
         for p in reversed(procs):
             kill(p)
+
+
+@pytest.fixture
+def cluster():
+    """A scheduler and two single-threaded worker processes; yields (address, [worker processes])."""
+    with real_cluster() as c:
+        yield c
 
 
 def test_the_cluster_gives_the_local_results(cluster, tmp_path):

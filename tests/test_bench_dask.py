@@ -1,9 +1,7 @@
 """The bench on a real Dask cluster (``dask scheduler`` and ``dask worker`` on 127.0.0.1): an outside
 solver importable on the workers runs there, and a worker killed mid-bench loses and duplicates nothing."""
 import json
-import os
 import shutil
-import subprocess
 import threading
 import time
 from pathlib import Path
@@ -11,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from studies import bench
-from test_atlas_dask import DASK, START_TIMEOUT_S, free_port, kill, n_workers
+from test_atlas_dask import kill, real_cluster
 
 pytestmark = [pytest.mark.dask, pytest.mark.slow]
 
@@ -24,31 +22,8 @@ def cluster(tmp_path):
     solver_dir = tmp_path / "solvers_here"
     solver_dir.mkdir()
     shutil.copy(ROOT / "docs" / "examples" / "random_search.py", solver_dir)
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), str(solver_dir)])}
-
-    def spawn(*argv):
-        return subprocess.Popen([DASK, *argv], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                start_new_session=True)
-
-    port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    procs = [spawn("scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard")]
-    try:
-        workers = [spawn("worker", address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard") for _ in range(2)]
-        procs += workers
-        deadline = time.monotonic() + START_TIMEOUT_S
-        while True:
-            try:
-                if n_workers(address) == 2:
-                    break
-            except OSError:
-                pass
-            assert time.monotonic() < deadline, "the Dask cluster did not start in time"
-            time.sleep(0.5)
+    with real_cluster(path=(ROOT, solver_dir)) as (address, workers):
         yield address, workers, solver_dir
-    finally:
-        for p in reversed(procs):
-            kill(p)
 
 
 def test_a_worker_killed_mid_bench_loses_nothing_and_duplicates_nothing(cluster, tmp_path, monkeypatch):
