@@ -64,10 +64,13 @@ def probe_scheduler(address: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
 
     Examples
     --------
-    >>> probe_scheduler("tcp://127.0.0.1:1", timeout_s=0.5)
+    Port 1 refuses at once; on a loaded machine the 0.5 s can pass first, and the reason is then
+    "no answer":
+
+    >>> probe_scheduler("tcp://127.0.0.1:1", timeout_s=0.5)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    studies.cluster.SchedulerUnreachable: the Dask scheduler at tcp://127.0.0.1:1 did not answer within 0.5 s (Connection refused)
+    studies.cluster.SchedulerUnreachable: the Dask scheduler at tcp://127.0.0.1:1 did not answer within 0.5 s (...)
     """
     _connect_client(address, timeout_s).close()
 

@@ -191,6 +191,18 @@ class NodalModel:
 
 def _solve(a, b):
     """Batched solve; a singular member (values at the ends of their range) gives NaN, not an error."""
+    n = a.shape[-1]
+    if n <= 2:
+        # most networks have one or two internal nodes: the closed forms skip LAPACK's per-matrix call,
+        # which is most of a fit's time at these sizes
+        with np.errstate(all="ignore"):
+            if n == 1:
+                return b / a
+            det = a[..., 0, 0] * a[..., 1, 1] - a[..., 0, 1] * a[..., 1, 0]
+            x0 = (b[..., 0, :] * a[..., 1, 1, None] - b[..., 1, :] * a[..., 0, 1, None]) / det[..., None]
+            x1 = (b[..., 1, :] * a[..., 0, 0, None] - b[..., 0, :] * a[..., 1, 0, None]) / det[..., None]
+            out = np.stack([x0, x1], axis=-2)
+        return np.where(np.isfinite(out), out, np.nan)
     try:
         return np.linalg.solve(a, b)
     except np.linalg.LinAlgError:
