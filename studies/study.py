@@ -278,7 +278,7 @@ def section_atlas(s: Study) -> dict:
 
 def section_bound(s: Study) -> dict:
     cfg = s.settings
-    atlas = [a for a in (s.results.get("atlas") or {}).values() if isinstance(a, dict) and "networks" in a]
+    atlas = _atlas_runs(s)
     runs = []
     for v in cfg["speeds"] or (s.point.speed_m_s,):
         d = s.out / "bound" / f"{v:g}ms"
@@ -289,10 +289,20 @@ def section_bound(s: Study) -> dict:
     return _relative({"runs": runs}, s.out)
 
 
+def _atlas_runs(s: Study) -> list:
+    """The atlas section's results, one per box."""
+    return [a for a in (s.results.get("atlas") or {}).values() if isinstance(a, dict) and "networks" in a]
+
+
+def _bound_run_at_point(s: Study) -> dict | None:
+    """The bound section's run at the study's own operating point (its other runs are at other speeds)."""
+    runs = (s.results.get("bound") or {}).get("runs") or []
+    return next((r for r in runs if OperatingPoint.from_dict(r["operating_point"]).key() == s.point.key()), None)
+
+
 def section_smallest(s: Study) -> dict:
     """The smallest atlas network of each bound degree, per box, from the atlas and bound sections."""
-    runs = (s.results.get("bound") or {}).get("runs") or []
-    bound = next((r for r in runs if r["operating_point"]["speed_m_s"] == s.point.speed_m_s), None)
+    bound = _bound_run_at_point(s)
     out = {}
     for box, atlas in (s.results.get("atlas") or {}).items():
         if bound is None or not isinstance(atlas, dict) or "networks" not in atlas:
@@ -314,10 +324,9 @@ def section_limit(s: Study) -> dict:
     """The limit fronts (:mod:`studies.limit`) beside the atlas section's best networks, their Table 2
     points checked against the bound section's J."""
     d = s.out / "limit"
-    atlas = [a for a in (s.results.get("atlas") or {}).values() if isinstance(a, dict) and "networks" in a]
-    runs = [r for r in (s.results.get("bound") or {}).get("runs", [])
-            if OperatingPoint.from_dict(r["operating_point"]).key() == s.point.key()]
-    bound_J = {b["n"]: b["J"] for b in runs[0]["degrees"] if b["J"] is not None} if runs else None
+    atlas = _atlas_runs(s)
+    bound = _bound_run_at_point(s)
+    bound_J = {b["n"]: b["J"] for b in bound["degrees"] if b["J"] is not None} if bound else None
     r = run_limit(point=s.point, out_dir=d, progress=s.progress, atlas=atlas or None, bound_J=bound_J,
                   scheduler=s.scheduler, **s.settings)
     return _relative({**jsonable(r), "files": {"png": [str(d / "limit_fronts.png"), str(d / "limit_gaps.png")],
