@@ -118,8 +118,10 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
                disable=not progress, leave=False)
     timing: dict = {}
     try:
-        # the largest networks first: they take longest, so the last tasks are short ones
-        todo.sort(key=lambda n: -n.n_elements)
+        # the smallest networks first: an interrupted run of a large set has then answered the
+        # smallest-network question for every size it finished (the tail of one large task is short
+        # beside thousands of tasks)
+        todo.sort(key=lambda n: (n.n_elements, n.n_R))
         for res in solve_networks(todo, point, starts=starts, seed=seed, max_iter=max_iter,
                                   explore_route=explore_route, explorer=explorer, scheduler=scheduler, timing=timing):
             store.add(res)
