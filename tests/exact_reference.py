@@ -1,31 +1,119 @@
-"""Exact H2 reference in rational arithmetic (sympy), independent of the state-space code.
+"""Exact H2 reference in rational arithmetic, independent of the state-space code.
 
 The closed loop is written straight from Eq. (5)-(7) in the Laplace domain, with the
-network admittance Y(s) from sympy nodal analysis and every parameter a Rational.
-For a strictly proper G = n/d with d Hurwitz, H2^2 = x_{m-1}/d_m where x solves
-n(s) n(-s) = d(s) x(-s) + d(-s) x(s) (deg x < m = deg d).
+network admittance Y(s) from sympy nodal analysis (symbolic in the element values, once per
+network) and every parameter an exact rational (GMP's ``mpq``, or :class:`fractions.Fraction`). For a strictly
+proper G = n/d with d Hurwitz, H2^2 = x_{m-1}/d_m where x solves
+n(s) n(-s) = d(s) x(-s) + d(-s) x(s) (deg x < m = deg d), solved by exact Gaussian elimination.
 
 The motor coil of the vehicle (R_m, L_m) enters as the series impedance it is: the motor
 sees 1/(R_m + s L_m + 1/Y) = num / (den + (R_m + s L_m) num) for Y = num/den.
+
+Polynomials are lists of rationals, lowest power first. (Rational arithmetic by hand rather
+than sympy's ``solve`` and expression trees: the same numbers, a hundred times faster.)
 """
 from __future__ import annotations
+
+from fractions import Fraction
+from functools import lru_cache
 
 import mpmath
 import sympy as sp
 
+try:  # GMP's rationals where installed (the test extra has them): the same numbers, many times faster
+    from gmpy2 import mpq as Q
+except ImportError:  # pragma: no cover
+    Q = Fraction
+
 mpmath.mp.dps = 40
 
 S = sp.Symbol("s")
+#: pi as a 60-digit rational (the road's corner frequency and gain hold pi)
+PI = Q(*(int(x) for x in sp.Rational(sp.N(sp.pi, 60)).as_numer_denom()))
 
 
-def rational(x) -> sp.Rational:
-    """The decimal value of ``x`` as an exact Rational (0.1 -> 1/10)."""
-    return x if isinstance(x, sp.Rational) else sp.Rational(repr(float(x)))
+def rational(x):
+    """The decimal value of ``x`` as an exact rational (0.1 -> 1/10)."""
+    if isinstance(x, Q):
+        return x
+    if isinstance(x, sp.Rational):
+        return Q(int(x.p), int(x.q))
+    f = x if isinstance(x, Fraction) else Fraction(repr(float(x)))
+    return Q(f.numerator, f.denominator)
 
 
-def hurwitz(d: sp.Poly) -> bool:
-    """Exact Routh test: all roots of d in the open left half-plane."""
-    c = d.all_coeffs()
+# -- polynomials: lists of rationals, lowest power first --------------------------------------------
+def _trim(p):
+    p = list(p)
+    while p and p[-1] == 0:
+        p.pop()
+    return p
+
+
+def _add(p, q):
+    n = max(len(p), len(q))
+    return _trim((p[i] if i < len(p) else 0) + (q[i] if i < len(q) else 0) for i in range(n))
+
+
+def _neg(p):
+    return [-c for c in p]
+
+
+def _sub(p, q):
+    return _add(p, _neg(q))
+
+
+def _mul(p, q):
+    if not p or not q:
+        return []
+    out = [Q(0) for _ in range(len(p) + len(q) - 1)]
+    for i, a in enumerate(p):
+        if a:
+            for j, b in enumerate(q):
+                out[i + j] += a * b
+    return _trim(out)
+
+
+def _mirror(p):
+    """p(-s)."""
+    return [c if i % 2 == 0 else -c for i, c in enumerate(p)]
+
+
+def _divmod(p, q):
+    p, q = _trim(p), _trim(q)
+    quo = [Q(0) for _ in range(max(len(p) - len(q) + 1, 0))]
+    rem = list(p)
+    lead = q[-1]
+    while len(rem) >= len(q) and rem:
+        k, c = len(rem) - len(q), rem[-1] / lead
+        quo[k] = c
+        for i, b in enumerate(q):
+            rem[i + k] -= c * b
+        rem = _trim(rem[:-1]) if rem[-1] == 0 else _trim(rem)
+    return _trim(quo), rem
+
+
+def _quo(p, q):
+    quo, rem = _divmod(p, q)
+    assert not rem, "inexact polynomial division"
+    return quo
+
+
+def _gcd(p, q):
+    """Monic greatest common divisor (Euclid over the rationals)."""
+    p, q = _trim(p), _trim(q)
+    while q:
+        p, q = q, _divmod(p, q)[1]
+    return [c / p[-1] for c in p] if p else []
+
+
+def _poly(coeffs_high_first):
+    return _trim(reversed([rational(c) for c in coeffs_high_first]))
+
+
+# -- the reference ---------------------------------------------------------------------------------
+def _routh(c) -> bool:
+    """Exact Routh test on coefficients ``c`` (highest power first)."""
     if c[0] < 0:
         c = [-x for x in c]
     if any(x <= 0 for x in c):
@@ -43,24 +131,75 @@ def hurwitz(d: sp.Poly) -> bool:
             break
         rows.append(new)
     firsts = [r[0] for r in rows if r]
-    return len(firsts) == d.degree() + 1 and all(x > 0 for x in firsts)
+    return len(firsts) == len(c) and all(x > 0 for x in firsts)
 
 
-def h2_squared(num: sp.Poly, den: sp.Poly) -> sp.Rational:
-    """(1/2pi) int |num/den (j w)|^2 dw for Hurwitz den and deg num < deg den."""
-    m = den.degree()
-    assert num.degree() < m
-    xs = sp.symbols(f"x0:{m}")
-    x = sp.Poly(sum(xs[k] * S**k for k in range(m)), S)
-    minus = lambda p: sp.Poly(p.as_expr().subs(S, -S), S)
-    lhs = num * minus(num)
-    rhs = den * minus(x) + minus(den) * x
-    eqs = sp.Poly(rhs.as_expr() - lhs.as_expr(), S).all_coeffs()
-    sol = sp.solve(eqs, xs, dict=True)[0]
-    return sp.Rational(sol[xs[m - 1]] / den.LC())
+def hurwitz(d) -> bool:
+    """Exact Routh test: all roots of d (a sympy Poly, or a list lowest power first) in the open left half-plane."""
+    if isinstance(d, sp.Poly):
+        return _routh([rational(x) for x in d.all_coeffs()])
+    return _routh(list(reversed(_trim(d))))
 
 
-def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rational(1, 2), with_damping=False,
+def _solve(a, b):
+    """Exact Gaussian elimination with row pivoting: x with a x = b."""
+    n = len(b)
+    m = [list(row) + [rhs] for row, rhs in zip(a, b)]
+    for col in range(n):
+        piv = next(r for r in range(col, n) if m[r][col] != 0)
+        m[col], m[piv] = m[piv], m[col]
+        for r in range(n):
+            if r != col and m[r][col] != 0:
+                f = m[r][col] / m[col][col]
+                m[r] = [x - f * y for x, y in zip(m[r], m[col])]
+    return [m[i][n] / m[i][i] for i in range(n)]
+
+
+def h2_squared(num, den):
+    """(1/2pi) int |num/den (j w)|^2 dw for Hurwitz den and deg num < deg den (lists, lowest power first)."""
+    m = len(den) - 1
+    assert len(num) - 1 < m
+    lhs = _mul(num, _mirror(num))
+    # the coefficient of s^j of d(s) x(-s) + d(-s) x(s) is sum_k x_k d_{j-k} ((-1)^k + (-1)^(j-k)): nonzero
+    # for even j only, where it is 2 (-1)^k d_{j-k} x_k; j = 0, 2, .., 2(m - 1) gives m equations
+    rows, rhs = [], []
+    for i in range(m):
+        j = 2 * i
+        rows.append([2 * (-1) ** k * den[j - k] if 0 <= j - k < len(den) else Q(0) for k in range(m)])
+        rhs.append(lhs[j] if j < len(lhs) else Q(0))
+    x = _solve(rows, rhs)
+    return x[m - 1] / den[m]
+
+
+@lru_cache(maxsize=None)
+def _symbolic(netlist):
+    """The netlist's admittance as ``(num, den)`` monomial tables {(power of s, powers of the values): coeff}."""
+    num, den, s, syms = netlist.symbolic_admittance()
+    names = list(syms)
+    gens = [s] + [syms[k] for k in names]
+
+    def table(expr):
+        return [(m[0], m[1:], Q(int(c.p), int(c.q))) for m, c in sp.Poly(expr, *gens).terms()]
+    return names, table(num), table(den)
+
+
+def _substituted(netlist, values):
+    names, num, den = _symbolic(netlist)
+    v = [rational(values[k]) for k in names]
+
+    def poly(table):
+        out = {}
+        for ps, powers, c in table:
+            term = c
+            for x, e in zip(v, powers):
+                if e:
+                    term *= x ** e
+            out[ps] = out.get(ps, 0) + term
+        return _trim(out.get(i, Q(0)) for i in range(max(out) + 1))
+    return poly(num), poly(den)
+
+
+def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=Fraction(1, 2), with_damping=False,
               admittance=None):
     """Exact (BA, SWS, DTL) RMS (floats from exact variances), or None if not stable.
 
@@ -77,62 +216,54 @@ def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=sp.Rat
     ks, km, kt = R(v.spring_N_per_m), R(v.stator_rotor_stiffness_N_per_m), R(v.tyre_stiffness_N_per_m)
     kk = R(v.thrust_N_per_A) * R(v.emf_V_s_per_m)
     if admittance is not None:
-        yn, yd = sp.Poly(kk * admittance[0].as_expr(), S), sp.Poly(admittance[1].as_expr(), S)
+        yn = [kk * c for c in _poly(admittance[0].all_coeffs())]
+        yd = _poly(admittance[1].all_coeffs())
     elif netlist is None:
-        yn, yd = sp.Poly(R(damping), S), sp.Poly(1, S)
+        yn, yd = [R(damping)], [Q(1)]
     else:
-        num, den, s, syms = netlist.symbolic_admittance()
-        sub = {syms[k]: R(values[k]) for k in syms}
-        yn = sp.Poly(sp.expand(kk * num.subs(sub)).subs(s, S), S)
-        yd = sp.Poly(sp.expand(den.subs(sub)).subs(s, S), S)
+        num, den = _substituted(netlist, values)
+        yn = [kk * c for c in num]
         # the coil in series: 1/(R_m + s L_m + den/num) = num / (den + (R_m + s L_m) num)
-        coil = R(v.coil_resistance_ohm) + R(v.coil_inductance_H) * S
-        yd = yd + sp.Poly(sp.expand(coil * num.subs(sub).subs(s, S)), S)
-    n00, n0, gq = sp.Rational(11, 1000), sp.Rational(1, 10), sp.Rational(256, 10**6)
+        yd = _add(den, _mul([R(v.coil_resistance_ohm), R(v.coil_inductance_H)], num))
+    n00, n0, gq = Q(11, 1000), Q(1, 10), Q(256, 10**6)
     u = R(speed)
-    a = 2 * sp.pi * n00 * u
-    # keep pi symbolic-free: a and the gain enter rationally except pi; substitute a rational pi-free form
-    # by scaling time? No: evaluate with pi as a high-precision rational.
-    pi = sp.Rational(sp.N(sp.pi, 60))
-    a = 2 * pi * n00 * u
-    g2 = (2 * pi * n0) ** 2 * gq * u  # gain squared
-    P = lambda e: sp.Poly(e, S, domain="QQ")
+    a = 2 * PI * n00 * u
+    g2 = (2 * PI * n0) ** 2 * gq * u  # gain squared
+    c = lambda *xs: _trim(xs)  # noqa: E731  (a polynomial from its coefficients, lowest power first)
     # kk Y s (Zs - Zus) = (yn s / yd)(Zs - Zus): multiply the first two rows by yd
-    f = yn * P(S)
+    f = _mul(yn, c(0, 1))
+    ks_yd_f = _add(_mul(c(ks), yd), f)
     M = [
-        [(P(ms * S**2) + P(ks)) * yd + f, -(P(ks) * yd + f), P(0)],
-        [-(P(ks) * yd + f), (P(mus * S**2) + P(ks + km)) * yd + f, P(-km) * yd],
-        [P(0), P(-km), P(mur * S**2 + km + kt)],
+        [_add(_mul(c(ks, 0, ms), yd), f), _neg(ks_yd_f), []],
+        [_neg(ks_yd_f), _add(_mul(c(ks + km, 0, mus), yd), f), _mul(c(-km), yd)],
+        [[], c(-km), c(km + kt, 0, mur)],
     ]
-    rhs = [P(0), P(0), P(kt)]  # times Zr
+    rhs = [[], [], c(kt)]  # times Zr
 
     def det3(m):
-        return (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]))
+        minor = lambda i, j, k, l: _sub(_mul(m[1][i], m[2][j]), _mul(m[1][k], m[2][l]))  # noqa: E731
+        return _add(_sub(_mul(m[0][0], minor(1, 2, 2, 1)), _mul(m[0][1], minor(0, 2, 2, 0))),
+                    _mul(m[0][2], minor(0, 1, 1, 0)))
 
     det = det3(M)
-    sol = []
-    for col in range(3):
-        Mc = [[rhs[r] if c == col else M[r][c] for c in range(3)] for r in range(3)]
-        sol.append(det3(Mc))
+    sol = [det3([[rhs[r] if col == k else M[r][k] for k in range(3)] for r in range(3)]) for col in range(3)]
     zs, zus, zur = sol  # each divided by det, times Zr
-    road_den = P(S + a)
-    outs = {"BA": zs * P(S**2), "SWS": zs - zus, "DTL": P(kt) * (zur - det)}
+    outs = {"BA": _mul(zs, c(0, 0, 1)), "SWS": _sub(zs, zus), "DTL": _mul(c(kt), _sub(zur, det))}
     common = det
     for numk in outs.values():
-        common = sp.gcd(common, numk)
-    char = sp.quo(det, common)
+        common = _gcd(common, numk)
+    char = _quo(det, common)
     if not hurwitz(char):
         return None
     result = {}
     for k, numk in outs.items():
-        g = sp.gcd(numk, det)
-        nk, dk = sp.quo(numk, g), sp.quo(det, g) * road_den
+        g = _gcd(numk, det)
+        nk, dk = _quo(numk, g), _mul(_quo(det, g), c(a, 1))
         var = R(q) * g2 * h2_squared(nk, dk)
-        # sqrt in 40-digit floating point: sympy's exact sqrt would try to factor the rational
-        result[k] = float(mpmath.sqrt(mpmath.mpf(var.p) / var.q))
+        # sqrt in 40-digit floating point
+        result[k] = float(mpmath.sqrt(mpmath.mpf(var.numerator) / var.denominator))
     if with_damping:
-        roots = mpmath.polyroots([mpmath.mpf(c.p) / c.q for c in char.all_coeffs()], maxsteps=400, extraprec=400)
+        roots = mpmath.polyroots([mpmath.mpf(x.numerator) / x.denominator for x in reversed(char)],
+                                 maxsteps=400, extraprec=400)
         result["min_damping_ratio"] = float(min(-mpmath.re(r) / abs(r) for r in roots))
     return result

@@ -11,6 +11,7 @@
 """
 from __future__ import annotations
 
+import mpmath
 import numpy as np
 import sympy as sp
 from sympy.polys.domains import QQ_I
@@ -112,7 +113,11 @@ def _horner(p: sp.Poly, s):
 
 
 def _abs(z) -> float:
-    return float(sp.sqrt(sp.Rational(z.x) ** 2 + sp.Rational(z.y) ** 2))
+    # the exact square, its root in 30 digits (sympy's exact sqrt of a huge rational tries to factor it,
+    # and with GMP's integers overflows a float on the way)
+    r2 = sp.Rational(z.x) ** 2 + sp.Rational(z.y) ** 2
+    with mpmath.workdps(30):
+        return float(mpmath.sqrt(mpmath.mpf(int(r2.p)) / int(r2.q)))
 
 
 def exact_relative_error(netlist: str, values: dict, num: sp.Poly, den: sp.Poly, omegas=(sp.Rational(1, 7), 1, 5)):

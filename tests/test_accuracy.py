@@ -23,8 +23,11 @@ UNDAMPED_BA = 1e4
 UNDAMPED_ZETA = 1e-5
 
 
-def all_but_undamped(exact) -> bool:
-    return exact["BA"] > UNDAMPED_BA or exact["min_damping_ratio"] < UNDAMPED_ZETA
+def all_but_undamped(net, values, exact) -> bool:
+    if exact["BA"] > UNDAMPED_BA:
+        return True
+    # the exact poles only where they decide (their root finding is most of the reference's time)
+    return exact_rms(net, values, q=0.5, with_damping=True)["min_damping_ratio"] < UNDAMPED_ZETA
 
 
 def corners(net):
@@ -39,7 +42,8 @@ def random_points(net, n, seed):
 
 
 def check(net, values):
-    exact = exact_rms(net, values, q=0.5, with_damping=True)
+    """The relative error at ``values`` (0 for an all-but-undamped loop, which may be 1e-3 off)."""
+    exact = exact_rms(net, values, q=0.5)
     try:
         ours = evaluate(QuarterCar(net), values, ROAD).to_dict()
     except NotStable:
@@ -48,12 +52,14 @@ def check(net, values):
         assert ours is None, f"exact reference: not stable; ours: {ours}"
         return 0.0
     if ours is None:
-        assert all_but_undamped(exact), f"ours: not stable; exact {exact} at {values}"
+        assert all_but_undamped(net, values, exact), f"ours: not stable; exact {exact} at {values}"
         return 0.0
     err = max(abs(ours[k] - exact[k]) / exact[k] for k in ours)
-    tol = 1e-3 if all_but_undamped(exact) else 1e-6
-    assert err <= tol, f"relative error {err:.3g} at {values}: exact {exact}, ours {ours}"
-    return 0.0 if all_but_undamped(exact) else err
+    if err <= 1e-6:
+        return err
+    assert all_but_undamped(net, values, exact) and err <= 1e-3, \
+        f"relative error {err:.3g} at {values}: exact {exact}, ours {ours}"
+    return 0.0
 
 
 @pytest.mark.slow

@@ -8,8 +8,8 @@ positive), on the relative error of Y(jw) at :func:`fit_frequencies` over the ta
 more equations (2 per frequency) than the 2n + 1 free coefficients of a degree-n function, so a
 solution is a match of the whole function, not of a few samples. The starts (seeded) give each
 element an admittance of the order of the target's at one of its pole and zero frequencies; all
-run at once, and those stuck in a local minimum are drawn again every :data:`RESTART_EVERY`
-iterations. Double precision resolves the fit to about 1e-9 where the values spread over many
+run at once, and one stalled in a local minimum (or without a match after :data:`RESTART_EVERY`
+iterations) is drawn again at once, until each start's place has had its draws. Double precision resolves the fit to about 1e-9 where the values spread over many
 decades, so a start within :data:`SCREEN_RTOL` is polished by Gauss-Newton on the residual in
 30-digit arithmetic (the netlist's own nodal stamps) and kept only if it reaches
 :data:`MATCH_RTOL`; :mod:`.verify` then checks the realisation on the 200-point grid. Networks with
@@ -31,10 +31,16 @@ from .immittance import roots, working_precision
 MATCH_RTOL = 1e-10
 #: seeded starts per candidate (the first that matches ends the search)
 STARTS = 16
-#: Levenberg-Marquardt iterations (all starts advance together); a start that matches converges in far fewer
+#: Levenberg-Marquardt iterations (all starts advance together): with :data:`RESTART_EVERY`, each start's place
+#: is drawn MAX_ITERATIONS // RESTART_EVERY times in all; a start that matches converges in far fewer
 MAX_ITERATIONS = 160
-#: every this many iterations the starts that are stuck (no match in sight) are drawn again
+#: the longest life of a start that has no match in sight (its place is then drawn again)
 RESTART_EVERY = 40
+#: a start whose cost fell by less than STALL_DROP (relative) over its last STALL_WINDOW iterations has
+#: stalled in a local minimum and is drawn again at once (in 143 logged fits the 24 matching starts
+#: converged within 24 iterations of their life without ever stalling so; misses stall after 20 on average)
+STALL_WINDOW = 8
+STALL_DROP = 1e-3
 #: a start this close (double precision) goes to the accurate polish, which must reach :data:`MATCH_RTOL`
 SCREEN_RTOL = 1e-7
 #: Gauss-Newton steps of the accurate polish
@@ -216,7 +222,13 @@ def _solve(a, b):
 
 
 def _fit(net: Netlist, omega, yt, rng, starts: int, iterations: int = MAX_ITERATIONS, scales=None):
-    """Levenberg-Marquardt on every start at once; the first start under :data:`MATCH_RTOL` wins."""
+    """Levenberg-Marquardt on every start at once; the first start under :data:`MATCH_RTOL` wins.
+
+    Each place in the batch holds one start at a time; a start with no match in sight (error above
+    1e-6) that stalls or grows old is replaced by a fresh draw while the pool of draws lasts
+    (``starts * iterations // RESTART_EVERY`` starts in all), else its place retires; the fit ends
+    when all have.
+    """
     exact_yt = yt
     yt = np.array([complex(v) for v in exact_yt])
     model, s, scale = NodalModel(net), 1j * omega, np.abs(yt)
@@ -242,18 +254,35 @@ def _fit(net: Netlist, omega, yt, rng, starts: int, iterations: int = MAX_ITERAT
     lam = np.full(starts, 1e-2)
     r, j = residual(x, True)
     cost = np.sum(r * r, axis=-1)
+    age = np.zeros(starts, dtype=int)
+    past = np.full((STALL_WINDOW, starts), np.inf)      # cost 1 .. STALL_WINDOW iterations ago (a ring)
+    pool = starts * (max(iterations // RESTART_EVERY, 1) - 1)
+    active = np.ones(starts, dtype=bool)
+
+    def renew(which):
+        x[which] = draw(int(which.sum()))
+        lam[which], age[which], past[:, which] = 1e-2, 0, np.inf
+        r_s, j_s = residual(x[which], True)
+        r[which], j[which], cost[which] = r_s, j_s, np.sum(r_s * r_s, axis=-1)
+
     polish = None
     for it in range(iterations):
-        err = np.max(np.abs(r), axis=-1)
-        if it and it % RESTART_EVERY == 0 and polish is None:
-            # the starts stuck in a local minimum start again elsewhere: more starts at the cost of one batch
-            stuck = err > 1e-6
-            x[stuck] = draw(int(stuck.sum()))
-            lam[stuck] = 1e-2
-            r_s, j_s = residual(x[stuck], True)
-            r[stuck], j[stuck] = r_s, j_s
-            cost[stuck] = np.sum(r_s * r_s, axis=-1)
-            err = np.max(np.abs(r), axis=-1)
+        err = np.where(active, np.max(np.abs(r), axis=-1), np.inf)
+        if polish is None:
+            stalled = (age >= STALL_WINDOW) & (cost > past[it % STALL_WINDOW] * (1 - STALL_DROP))
+            done = active & (err > 1e-6) & (stalled | (age >= RESTART_EVERY))
+            again = done & (np.cumsum(done) <= pool)
+            active &= ~(done & ~again)
+            if again.any():
+                pool -= int(again.sum())
+                renew(again)
+            if not active.any():
+                return None
+            if pool == 0 and not active.all():
+                # no draws left: the retired places leave the batch, which then costs less per iteration
+                x, lam, r, j, cost, age, past, active = (x[active], lam[active], r[active], j[active], cost[active],
+                                                         age[active], past[:, active], active[active])
+            err = np.where(active, np.max(np.abs(r), axis=-1), np.inf)
         if np.min(err) < SCREEN_RTOL:
             polish = POLISH if polish is None else polish - 1
             if polish == 0 or np.min(err) < 1e-14:
@@ -261,12 +290,12 @@ def _fit(net: Netlist, omega, yt, rng, starts: int, iterations: int = MAX_ITERAT
                 found = _polished(net, model, x[k], omega, exact_yt)
                 if found is not None:
                     return found
-                x[k] = draw(1)[0]                 # a near miss, not a match: that start goes on elsewhere
-                lam[k] = 1e-2
-                r_k, j_k = residual(x[k:k + 1], True)
-                r[k], j[k], cost[k] = r_k[0], j_k[0], float(np.sum(r_k * r_k))
+                one = np.arange(len(x)) == k          # a near miss, not a match: that start goes on elsewhere
+                renew(one)
                 polish = None
                 continue
+        past[it % STALL_WINDOW] = cost
+        age += 1
         jtj = np.swapaxes(j, -1, -2) @ j
         g = np.einsum("kmp,km->kp", j, r)
         damped = jtj + lam[:, None, None] * (np.eye(n) * np.maximum(np.diagonal(jtj, axis1=-2, axis2=-1), 1e-12)[:, None, :])
