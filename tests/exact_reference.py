@@ -4,7 +4,7 @@ The closed loop is written straight from Eq. (5)-(7) in the Laplace domain, with
 network admittance Y(s) from sympy nodal analysis (symbolic in the element values, once per
 network) and every parameter an exact rational (GMP's ``mpq``, or :class:`fractions.Fraction`). For a strictly
 proper G = n/d with d Hurwitz, H2^2 = x_{m-1}/d_m where x solves
-n(s) n(-s) = d(s) x(-s) + d(-s) x(s) (deg x < m = deg d), solved by exact Gaussian elimination.
+n(s) n(-s) = d(s) x(-s) + d(-s) x(s) (deg x < m = deg d), solved exactly.
 
 The motor coil of the vehicle (R_m, L_m) enters as the series impedance it is: the motor
 sees 1/(R_m + s L_m + 1/Y) = num / (den + (R_m + s L_m) num) for Y = num/den.
@@ -19,6 +19,8 @@ from functools import lru_cache
 
 import mpmath
 import sympy as sp
+from sympy.polys.domains import QQ
+from sympy.polys.matrices import DomainMatrix
 
 try:  # GMP's rationals where installed (the test extra has them): the same numbers, many times faster
     from gmpy2 import mpq as Q
@@ -142,17 +144,12 @@ def hurwitz(d) -> bool:
 
 
 def _solve(a, b):
-    """Exact Gaussian elimination with row pivoting: x with a x = b."""
+    """x with a x = b, exactly (sympy's domain matrices over the rationals)."""
+    to = lambda x: QQ(int(x.numerator), int(x.denominator))  # noqa: E731
     n = len(b)
-    m = [list(row) + [rhs] for row, rhs in zip(a, b)]
-    for col in range(n):
-        piv = next(r for r in range(col, n) if m[r][col] != 0)
-        m[col], m[piv] = m[piv], m[col]
-        for r in range(n):
-            if r != col and m[r][col] != 0:
-                f = m[r][col] / m[col][col]
-                m[r] = [x - f * y for x, y in zip(m[r], m[col])]
-    return [m[i][n] / m[i][i] for i in range(n)]
+    x = DomainMatrix([[to(v) for v in row] for row in a], (n, n), QQ).lu_solve(
+        DomainMatrix([[to(v)] for v in b], (n, 1), QQ)).to_list()
+    return [Q(int(v[0].numerator), int(v[0].denominator)) for v in x]
 
 
 def h2_squared(num, den):
