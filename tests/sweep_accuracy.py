@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
-from exact_reference import exact_rms  # noqa: E402
+from formulations.h2.exact import exact_rms  # noqa: E402
 
 from formulations.h2.lyapunov import NotStable, evaluate  # noqa: E402
 from formulations.paper.presets import PRESETS, resolve  # noqa: E402

@@ -4,7 +4,7 @@ import itertools
 import numpy as np
 import pytest
 
-from exact_reference import exact_rms
+from formulations.h2.exact import exact_rms
 from formulations.h2.lyapunov import NotStable, evaluate
 from formulations.paper.presets import PRESETS, resolve
 from formulations.paper.data import TABLE2_SI

@@ -15,7 +15,7 @@ import sympy as sp
 import formulations
 import solvers
 import studies
-from exact_reference import exact_rms
+from formulations.h2.exact import exact_rms
 from formulations import InputError, NetlistError, OperatingPoint
 from solvers import SolverInputError
 from studies.options import dumps

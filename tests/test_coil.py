@@ -4,7 +4,7 @@ import json
 import numpy as np
 import pytest
 
-from exact_reference import exact_rms
+from formulations.h2.exact import exact_rms
 from formulations.analysis.responses import equivalent_damping_ratio, frequency_response
 from formulations.errors import InputError
 from formulations.h2.graph import evaluate_casadi, rms_function

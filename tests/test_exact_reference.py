@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from exact_reference import _gcd, _mul, _quo, h2_squared, hurwitz
+from formulations.h2.exact import _gcd, _mul, _quo, h2_squared, hurwitz
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from exact_reference import exact_rms
+from formulations.h2.exact import exact_rms
 from formulations.errors import InputError
 from formulations.h2 import accurate as acc
 from formulations.h2 import graph

@@ -13,7 +13,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from exact_reference import exact_rms
+from formulations.h2.exact import exact_rms
 from formulations.h2 import graph as hc
 from formulations.h2.lyapunov import NotStable, evaluate
 from formulations.model.quartercar import QuarterCar, make_quarter_car

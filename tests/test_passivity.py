@@ -18,7 +18,7 @@ from formulations.passivity.polynomials import S, even_part_in_x, exact, is_hurw
 from formulations.passivity.rational import Admittance
 from studies.cli import main
 
-from exact_reference import hurwitz as reference_hurwitz
+from formulations.h2.exact import hurwitz as reference_hurwitz
 
 BOX = {"R": (1e-9, 1000.0), "L": (1e-9, 0.8), "C": (1e-9, 0.8)}
 Z7 = "a-c:C1 a-d:R c-b:L1 d-b:C2 c-d:L2"

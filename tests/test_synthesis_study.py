@@ -1,7 +1,7 @@
 """``hmdv synthesise`` and the bound's circuits: the --json shape, bad input in one line (exit 2), the
 circuits of a small bound run put back into the loop (J to 1e-6), the study section and its report,
 and a degree-6 Bott-Duffin circuit in the circuit model against the exact rational H2 of its
-admittance (tests/exact_reference.py)."""
+admittance (formulations/h2/exact.py)."""
 from __future__ import annotations
 
 import json
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from exact_reference import exact_rms
+from formulations.h2.exact import exact_rms
 from formulations.atlas import canonical_name
 from formulations.h2.lyapunov import evaluate
 from formulations.model.quartercar import QuarterCar

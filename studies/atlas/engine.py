@@ -20,6 +20,7 @@ from formulations.operating_point import OperatingPoint
 from formulations.problems.retuned import best_damper
 
 from ..cluster import LOCAL_WORKERS, TaskRunner
+from .exact_check import ExactStore, apply, check
 from .families import families
 from .output import write_outputs
 from .record import result_key
@@ -130,6 +131,7 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     finally:
         bar.close()
     results = tuple(store.get(key[net.name]) for net in networks)
+    results = checked_exactly(results, out / "atlas_exact.jsonl", scheduler, progress, timing)
     fams, z0_star = families(results), best_damper(point)
     settings = {"max_reactive": int(max_reactive), "max_resistors": int(max_resistors),
                 "max_elements": int(min(max_reactive + max_resistors, MAX_ELEMENTS) if max_elements is None
@@ -145,6 +147,28 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     if write:
         write_outputs(result, out)
     return result
+
+
+def checked_exactly(results, path, scheduler: str | None = None, progress: bool = False,
+                    timing: dict | None = None) -> tuple:
+    """``results`` with the exact check of each optimum applied (:mod:`.exact_check`): the checks not in
+    the checkpoint ``path`` yet are made, one task per record, and added to it."""
+    store = ExactStore(path)
+    todo = [r for r in results if r.key() not in store]
+    if todo:
+        bar = tqdm(total=len(results), initial=len(results) - len(todo), desc="exact check", unit="network",
+                   disable=not progress, leave=False)
+        t0 = time.perf_counter()
+        try:
+            with TaskRunner(scheduler) as run:
+                for chk in run.completed(check, [(r,) for r in todo]):
+                    store.add(chk)
+                    bar.update(1)
+        finally:
+            bar.close()
+        if timing is not None:
+            timing["exact_check_s"] = time.perf_counter() - t0
+    return tuple(apply(r, store.get(r.key())) for r in results)
 
 
 def sample_networks(networks, size: int, seed: int = DEFAULT_SEED) -> tuple:
@@ -184,4 +208,4 @@ def solve_networks(networks, point: OperatingPoint, *, starts: int = DEFAULT_STA
             timing["cluster_startup_s"] = run.startup_s
 
 
-__all__ = ["DEFAULT_OUT", "LOCAL_WORKERS", "run_atlas", "sample_networks", "solve_networks"]
+__all__ = ["DEFAULT_OUT", "LOCAL_WORKERS", "checked_exactly", "run_atlas", "sample_networks", "solve_networks"]

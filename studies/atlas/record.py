@@ -106,6 +106,11 @@ class NetworkResult:
     explorer: str = "ipopt"
     #: CPU seconds of the task's process (its core-seconds; ``wall_s`` includes waiting for a core)
     cpu_s: float = 0.0
+    #: the numpy path's largest relative RMS difference from the exact evaluation at ``values``
+    #: (:mod:`studies.atlas.exact_check`; None: not checked)
+    exact_rel_error: float | None = None
+    #: the numpy path's RMS where it was off by more than the check's tolerance (``rms`` is then the exact one)
+    numeric_rms: dict | None = None
 
     # the network's own fields, read through (they are stored once, in ``network``)
     name = property(lambda self: self.network.name)

@@ -1,4 +1,5 @@
-"""Exact H2 reference in rational arithmetic, independent of the state-space code.
+"""Exact RMS in rational arithmetic, independent of the state-space code: the tests' reference and
+the check of every atlas optimum.
 
 The closed loop is written straight from Eq. (5)-(7) in the Laplace domain, with the
 network admittance Y(s) from sympy nodal analysis (symbolic in the element values, once per
@@ -26,8 +27,6 @@ try:  # GMP's rationals where installed (the test extra has them): the same numb
     from gmpy2 import mpq as Q
 except ImportError:  # pragma: no cover
     Q = Fraction
-
-mpmath.mp.dps = 40
 
 S = sp.Symbol("s")
 #: pi as a 60-digit rational (the road's corner frequency and gain hold pi)
@@ -197,13 +196,21 @@ def _substituted(netlist, values):
 
 
 def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=Fraction(1, 2), with_damping=False,
-              admittance=None):
+              admittance=None, road=None):
     """Exact (BA, SWS, DTL) RMS (floats from exact variances), or None if not stable.
 
     With ``with_damping`` the result also has ``min_damping_ratio``, the smallest
     -Re(p)/|p| over the exact closed-loop poles p. ``admittance=(num, den)`` (sympy Polys in
     :data:`S`, the network's electrical admittance) takes the place of ``netlist`` and ``values``
-    (ideal motor).
+    (ideal motor). ``road`` (a :class:`~formulations.model.road.Road`) gives the speed, the noise
+    intensity and the roughness constants instead of ``speed`` and ``q`` and the defaults.
+
+    Examples
+    --------
+    >>> from formulations.model.netlist import Netlist
+    >>> r = exact_rms(Netlist.parse("a-b:R"), {"R": 1.0})
+    >>> sorted(r), r["BA"] > 0
+    (['BA', 'DTL', 'SWS'], True)
     """
     from formulations.model.vehicle import Vehicle
 
@@ -224,6 +231,9 @@ def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=Fracti
         yd = _add(den, _mul([R(v.coil_resistance_ohm), R(v.coil_inductance_H)], num))
     n00, n0, gq = Q(11, 1000), Q(1, 10), Q(256, 10**6)
     u = R(speed)
+    if road is not None:
+        n00, n0, gq = R(road.lower_wavenumber_per_m), R(road.reference_wavenumber_per_m), R(road.roughness_m3)
+        u, q = R(road.speed_m_s), road.noise_intensity
     a = 2 * PI * n00 * u
     g2 = (2 * PI * n0) ** 2 * gq * u  # gain squared
     c = lambda *xs: _trim(xs)  # noqa: E731  (a polynomial from its coefficients, lowest power first)
@@ -257,10 +267,14 @@ def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=Fracti
         g = _gcd(numk, det)
         nk, dk = _quo(numk, g), _mul(_quo(det, g), c(a, 1))
         var = R(q) * g2 * h2_squared(nk, dk)
-        # sqrt in 40-digit floating point
-        result[k] = float(mpmath.sqrt(mpmath.mpf(var.numerator) / var.denominator))
+        with mpmath.workdps(40):        # the root in 40 digits
+            result[k] = float(mpmath.sqrt(mpmath.mpf(int(var.numerator)) / int(var.denominator)))
     if with_damping:
-        roots = mpmath.polyroots([mpmath.mpf(x.numerator) / x.denominator for x in reversed(char)],
-                                 maxsteps=400, extraprec=400)
-        result["min_damping_ratio"] = float(min(-mpmath.re(r) / abs(r) for r in roots))
+        with mpmath.workdps(40):
+            roots = mpmath.polyroots([mpmath.mpf(int(x.numerator)) / int(x.denominator) for x in reversed(char)],
+                                     maxsteps=400, extraprec=400)
+            result["min_damping_ratio"] = float(min(-mpmath.re(r) / abs(r) for r in roots))
     return result
+
+
+__all__ = ["exact_rms", "h2_squared", "hurwitz", "rational"]

@@ -1,0 +1,104 @@
+"""Every atlas optimum evaluated again in exact rational arithmetic (:mod:`formulations.h2.exact`).
+
+The numpy path is accurate on the nine presets over the paper's box, but not on every network
+there: where a tiny resistor sits beside a capacitor (R C ~ 1e-16 s) the outputs are differences
+of states scaled by 1/R and lose up to 5 digits inside the paper's box and all of them in the wide
+box, and a multi-start optimiser seeks such points out (they look good). So each optimum is
+evaluated exactly as well. Where the two agree to :data:`EXACT_RTOL` nothing changes; where they
+do not, the record takes the exact RMS, J and feasibility -- the truth about the design the
+optimiser found -- and keeps the numpy path's RMS beside them. The checks are a checkpoint of
+their own (``atlas_exact.jsonl``), so a run with solves from before the check is checked without
+solving again.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from formulations.h2.lyapunov import RMS
+from formulations.model.netlist import Netlist
+from formulations.problems import table2 as t2
+
+from ..store import JsonlStore
+from .record import NetworkResult
+
+#: the largest relative difference of the numpy RMS from the exact one that leaves a record as it is
+EXACT_RTOL = 1e-6
+
+
+@dataclass(frozen=True)
+class ExactCheck:
+    """The exact RMS at one record's optimum (``None`` where the exact loop is not stable)."""
+
+    result_key: tuple
+    rms: RMS | None
+    max_rel_error: float | None
+    cpu_s: float
+
+    def key(self) -> tuple:
+        return self.result_key
+
+    @property
+    def agrees(self) -> bool:
+        return self.max_rel_error is not None and self.max_rel_error <= EXACT_RTOL
+
+    def to_dict(self) -> dict:
+        return {"result_key": list(self.result_key), "rms": None if self.rms is None else self.rms.to_dict(),
+                "max_rel_error": self.max_rel_error, "cpu_s": self.cpu_s}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "ExactCheck":
+        return cls(_tuples(d["result_key"]), None if d["rms"] is None else RMS.from_dict(d["rms"]),
+                   None if d["max_rel_error"] is None else float(d["max_rel_error"]), float(d["cpu_s"]))
+
+
+def _tuples(x):
+    """JSON's lists back to the key's tuples, at every depth."""
+    return tuple(_tuples(v) for v in x) if isinstance(x, list) else x
+
+
+class ExactStore(JsonlStore):
+    """The exact checks, keyed by the result key of the record they check."""
+
+    kind = ExactCheck
+
+
+def check(result: NetworkResult) -> ExactCheck:
+    """The exact RMS at ``result``'s values and the numpy path's largest relative difference from it."""
+    import time
+
+    from formulations.h2.exact import exact_rms
+
+    t0 = time.process_time()
+    point = result.point
+    ex = exact_rms(Netlist.parse(result.netlist), result.values, vehicle=point.vehicle, road=point.road)
+    rms = None if ex is None else RMS(ex["BA"], ex["SWS"], ex["DTL"])
+    if rms is None or result.rms is None:
+        err = None if (rms is None) != (result.rms is None) else 0.0
+    else:
+        err = max(abs(result.rms[k] / rms[k] - 1.0) for k in rms)
+    return ExactCheck(result.key(), rms, err, time.process_time() - t0)
+
+
+def apply(result: NetworkResult, exact: ExactCheck | None) -> NetworkResult:
+    """``result`` with the exact check attached; where the numpy path was off, the exact RMS, J and
+    feasibility in place of its own."""
+    if exact is None:
+        return result
+    if exact.agrees or (exact.rms is None and result.rms is None):
+        return replace(result, exact_rel_error=exact.max_rel_error)
+    numeric = None if result.rms is None else result.rms.to_dict()
+    if exact.rms is None:
+        return replace(result, feasible=False, J=None, violation=None, rms=None, exact_rel_error=math.inf,
+                       numeric_rms=numeric, reduction=None)
+    problem = t2.table2_problem(Netlist.parse(result.netlist), result.point)
+    J, g = problem.objective_and_constraints(exact.rms)
+    feasible = bool(np.all(g <= 0.0))
+    return replace(result, feasible=feasible, J=float(J), violation=float(np.sum(np.maximum(g, 0.0))),
+                   rms=exact.rms, exact_rel_error=exact.max_rel_error if exact.max_rel_error is not None else math.inf,
+                   numeric_rms=numeric, reduction=result.reduction if feasible else None)
+
+
+__all__ = ["EXACT_RTOL", "ExactCheck", "ExactStore", "apply", "check"]
