@@ -58,8 +58,9 @@ which maps (B, C) to (alpha B, C / alpha) and leaves Y unchanged: a continuous r
 flat valley for IPOPT. It is removed by the chart ``b_1 = 1``: a realisation with some
 ``B_k != 0`` is brought there by a permutation (k to 1) and alpha = 1/B_k; one with B = 0 is a
 constant Y = D, which is also ``B = e_1, C = 0``. So ``b_1`` is not a parameter. Every passive
-point is an active point (:func:`to_active` does that chart change), so the active optimum can
-only be lower.
+point is an active point (:func:`to_active` does that chart change, with k the largest |B_k|, so
+|b_i| <= 1; the active box holds the image of the passive one,
+:func:`formulations.bound.problem.parameter_bounds`), so the active optimum can only be lower.
 
 The realisations are computed from plain Python scalars, so the same code serves floats
 (numpy) and CasADi ``SX`` symbols.

@@ -20,7 +20,13 @@ caller keeps the better of the smaller degree's optimum and the new one, so the 
 goes up with n.
 
 Bounds. Every parameter lies in [-:data:`THETA_BOUND`, :data:`THETA_BOUND`], and r, s, beta
-(which enter squared) in [0, THETA_BOUND], which also removes their sign-flip redundancy.
+(which enter squared) in [0, THETA_BOUND], which also removes their sign-flip redundancy --
+except the active form's gains c_i and feedthrough d (:func:`parameter_bounds`), whose box is the
+image of the passive box under :func:`.form.to_active`, so that every passive point is an active
+one: in the chart b_1 = 1 a passive point has c_i = C_i B_k with |C_i|, |B_k| <= |g| + r|l| <=
+THETA_BOUND + THETA_BOUND^2 and d = s^2 + sum l_i^2 <= (n + 1) THETA_BOUND^2 (with c, d in the
+common box a first-order passive optimum such as c_1 = 39 had no active counterpart, and the
+active limit front lay above the passive one).
 In the scaled coordinates a damper-like suspension has parameters of order one; 30 allows
 scaled poles up to r^2 = 900, i.e. 9000 rad/s, and gains up to ~1000 Y0, far outside the
 quarter car's band (0.5 .. 100 rad/s), while keeping IPOPT away from the infinite-parameter
@@ -60,6 +66,34 @@ def _is_squared(name: str) -> bool:
     return name in ("s", "beta") or (name[0] == "r" and name[1:].isdigit())
 
 
+#: |c_i| bound of the active form: the largest C_i B_k of a passive point (see the module notes)
+ACTIVE_GAIN_BOUND = (THETA_BOUND + THETA_BOUND ** 2) ** 2
+
+
+def parameter_bounds(spec: BoundSpec) -> tuple[np.ndarray, np.ndarray]:
+    """``(lower, upper)`` of the parameters of ``spec`` (see the module notes).
+
+    Examples
+    --------
+    >>> lo, hi = parameter_bounds(BoundSpec(1))                  # r1, l1, g1, s
+    >>> lo.tolist(), hi.tolist()
+    ([0.0, -30.0, -30.0, 0.0], [30.0, 30.0, 30.0, 30.0])
+    >>> lo, hi = parameter_bounds(BoundSpec(1, active=True))     # r1, c1, d
+    >>> lo.tolist(), hi.tolist()
+    ([0.0, -864900.0, -30.0], [30.0, 864900.0, 1800.0])
+    """
+    names = form.parameter_names(spec)
+    lower = np.array([0.0 if _is_squared(n) else -THETA_BOUND for n in names])
+    upper = np.full(len(names), THETA_BOUND)
+    if spec.active:
+        for i, n in enumerate(names):
+            if n[0] == "c":
+                lower[i], upper[i] = -ACTIVE_GAIN_BOUND, ACTIVE_GAIN_BOUND
+            elif n == "d":
+                upper[i] = (spec.n_states + 1) * THETA_BOUND ** 2
+    return lower, upper
+
+
 class BoundProblem:
     """One bound search: a spec at an operating point (picklable; CasADi objects built lazily).
 
@@ -91,8 +125,7 @@ class BoundProblem:
         self.spec, self.point = spec, point
         self.names = form.parameter_names(spec)
         self.dim = len(self.names)
-        self.lower = np.array([0.0 if _is_squared(n) else -THETA_BOUND for n in self.names])
-        self.upper = np.full(self.dim, THETA_BOUND)
+        self.lower, self.upper = parameter_bounds(spec)
         self._table2 = table2_problem(None, point)
 
     def __getstate__(self):
@@ -272,4 +305,4 @@ def _nlp(spec: BoundSpec, point: OperatingPoint):
     return x, ratios["DTL"], g
 
 
-__all__ = ["THETA_BOUND", "BoundProblem", "bound_problem"]
+__all__ = ["ACTIVE_GAIN_BOUND", "THETA_BOUND", "BoundProblem", "bound_problem", "parameter_bounds"]

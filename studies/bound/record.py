@@ -3,10 +3,12 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass, fields
+from functools import lru_cache
 
 import numpy as np
 
 from formulations.bound import BoundSpec
+from formulations.bound.problem import parameter_bounds
 from formulations.h2.lyapunov import RMS
 from formulations.operating_point import OperatingPoint
 
@@ -23,6 +25,18 @@ def digest(x) -> str:
     (True, 12)
     """
     return hashlib.sha1(np.ascontiguousarray(x, dtype=float).tobytes()).hexdigest()[:12]
+
+
+@lru_cache(maxsize=None)
+def box_key(spec: BoundSpec) -> str:
+    """The fingerprint of the parameter box of ``spec`` (:func:`formulations.bound.problem.parameter_bounds`):
+    part of a solve's key, so that a checkpoint line solved in another box (the active box before it
+    held the passive box's image) is solved again, not reused.
+
+    >>> box_key(BoundSpec(1)) == box_key(BoundSpec(1)) != box_key(BoundSpec(1, active=True))
+    True
+    """
+    return digest(np.concatenate(parameter_bounds(spec)))
 
 
 @dataclass(frozen=True)
@@ -52,9 +66,11 @@ class StartResult:
     solve_s: float
     build_s: float
     status: str
+    #: :func:`box_key` (``""`` on a line written before the box was recorded: no key of today matches it)
+    box: str = ""
 
     def key(self) -> tuple:
-        return start_key(self.spec, self.label, self.seed, self.point, self.max_iter, self.x0_digest)
+        return start_key(self.spec, self.label, self.seed, self.point, self.max_iter, self.x0_digest, self.box)
 
     def to_dict(self) -> dict:
         out = {f.name: getattr(self, f.name) for f in fields(self)}
@@ -66,7 +82,8 @@ class StartResult:
 
     @classmethod
     def from_dict(cls, d: dict) -> "StartResult":
-        known = {f.name: d[f.name] for f in fields(cls)}
+        known = {f.name: d[f.name] for f in fields(cls) if f.name != "box"}
+        known["box"] = str(d.get("box", ""))
         known["spec"] = BoundSpec.from_dict(d["spec"])
         known["point"] = OperatingPoint.from_dict(d["point"])
         known["x"] = tuple(float(v) for v in d["x"])
@@ -74,10 +91,12 @@ class StartResult:
         return cls(**known)
 
 
-def start_key(spec: BoundSpec, label: str, seed: int, point: OperatingPoint, max_iter: int, x0_digest: str) -> tuple:
-    """Identity of a start in the store: spec, start label, seed, operating point, iteration limit and
-    the start point's fingerprint."""
-    return (spec_key(spec), str(label), int(seed), point.key(), int(max_iter), str(x0_digest))
+def start_key(spec: BoundSpec, label: str, seed: int, point: OperatingPoint, max_iter: int, x0_digest: str,
+              box: str | None = None) -> tuple:
+    """Identity of a start in the store: spec, start label, seed, operating point, iteration limit, the
+    start point's fingerprint and the parameter box (default: the spec's box today, :func:`box_key`)."""
+    return (spec_key(spec), str(label), int(seed), point.key(), int(max_iter), str(x0_digest),
+            box_key(spec) if box is None else str(box))
 
 
-__all__ = ["StartResult", "digest", "spec_key", "start_key"]
+__all__ = ["StartResult", "box_key", "digest", "spec_key", "start_key"]

@@ -15,7 +15,7 @@ from formulations.operating_point import OperatingPoint
 from solvers import get_solver
 
 from .problem import BoundSearch
-from .record import StartResult, digest, spec_key
+from .record import StartResult, box_key, digest, spec_key
 
 #: IPOPT iteration limit per start
 MAX_ITER = 300
@@ -88,7 +88,7 @@ def solve_start(spec: BoundSpec, point: OperatingPoint, label: str, x0, seed: in
         x=tuple(float(v) for v in x), J=float(end.f) if defined else None, feasible=bool(end.feasible),
         violation=end.violation if defined else None, rms=rms if defined else None, kept=kept,
         iterations=int(res.info.get("iter_count", -1)), solve_s=max(res.wall_s - build_s, 0.0),
-        build_s=build_s, status=res.status)
+        build_s=build_s, status=res.status, box=box_key(spec))
 
 
 __all__ = ["EXPLORE_TOL", "MAX_ITER", "POLISH", "POLISH_TOL", "search", "solve_start"]

@@ -7,7 +7,7 @@ from formulations.bound import BoundSpec
 from formulations.h2.lyapunov import RMS
 from formulations.operating_point import OperatingPoint
 
-from ..bound.record import spec_key
+from ..bound.record import box_key, spec_key
 
 
 def eps_key(eps_BA: float | None) -> str:
@@ -28,7 +28,8 @@ class LimitSolve:
     start itself where that is feasible and at least as good (``kept == "start"``). ``f`` is the
     objective's ratio to the baseline and ``rms`` the RMS values at ``x`` (``None`` where the loop is
     not stable or the start could not be built: ``status`` says why). ``x0_digest`` fingerprints
-    the start (for a network's design: its netlist and values).
+    the start (for a network's design: its netlist and values), ``box`` the parameter box
+    (:func:`box_key`; ``""`` on a line written before it was recorded, which no key matches).
     """
 
     spec: BoundSpec
@@ -49,6 +50,7 @@ class LimitSolve:
     solve_s: float
     build_s: float
     status: str
+    box: str = ""
 
     @property
     def ba(self) -> float | None:
@@ -60,7 +62,7 @@ class LimitSolve:
 
     def key(self) -> tuple:
         return solve_key(self.spec, self.objective, self.eps_BA, self.label, self.seed, self.point, self.max_iter,
-                         self.tol, self.x0_digest)
+                         self.tol, self.x0_digest, self.box)
 
     def to_dict(self) -> dict:
         out = {f.name: getattr(self, f.name) for f in fields(self)}
@@ -70,18 +72,19 @@ class LimitSolve:
 
     @classmethod
     def from_dict(cls, d: dict) -> "LimitSolve":
-        known = {f.name: d[f.name] for f in fields(cls)}
-        known.update(spec=BoundSpec.from_dict(d["spec"]), point=OperatingPoint.from_dict(d["point"]),
+        known = {f.name: d[f.name] for f in fields(cls) if f.name != "box"}
+        known.update(box=str(d.get("box", "")), spec=BoundSpec.from_dict(d["spec"]), point=OperatingPoint.from_dict(d["point"]),
                      x=tuple(float(v) for v in d["x"]), rms=None if d["rms"] is None else RMS.from_dict(d["rms"]))
         return cls(**known)
 
 
 def solve_key(spec: BoundSpec, objective: str, eps_BA, label: str, seed: int, point: OperatingPoint,
-              max_iter: int, tol: float, x0_digest: str) -> tuple:
+              max_iter: int, tol: float, x0_digest: str, box: str | None = None) -> tuple:
     """Identity of a solve in the store: spec, scalarisation, start label, seed, operating point,
-    iteration limit, tolerance and the start's fingerprint."""
+    iteration limit, tolerance, the start's fingerprint and the parameter box (default: the spec's
+    box today, :func:`box_key`)."""
     return (spec_key(spec), str(objective), eps_key(eps_BA), str(label), int(seed), point.key(), int(max_iter),
-            repr(float(tol)), str(x0_digest))
+            repr(float(tol)), str(x0_digest), box_key(spec) if box is None else str(box))
 
 
 __all__ = ["LimitSolve", "eps_key", "solve_key"]

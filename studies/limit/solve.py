@@ -20,7 +20,7 @@ from formulations.operating_point import OperatingPoint
 from solvers import get_solver
 from solvers.problem import BaseProblem, Evaluation
 
-from ..bound.record import digest, spec_key
+from ..bound.record import box_key, digest, spec_key
 from ..bound.solve import EXPLORE_TOL, POLISH_TOL
 from ..pareto.settings import IPOPT_OPTIONS
 from .record import LimitSolve
@@ -118,7 +118,7 @@ def solve_start(spec: BoundSpec, point: OperatingPoint, objective: str, eps_BA: 
             x0 = network_point(spec, x0[0], x0[1], point)
         except InputError as exc:
             return LimitSolve(spec, point, objective, eps_BA, label, int(seed), int(max_iter), float(tol), start_id,
-                              (), None, False, None, "none", 0, 0.0, 0.0, f"no start: {exc}")
+                              (), None, False, None, "none", 0, 0.0, 0.0, f"no start: {exc}", box_key(spec))
     else:
         start_id = digest(x0)
     x0 = np.clip(np.asarray(x0, float), prob.lower, prob.upper)
@@ -133,7 +133,7 @@ def solve_start(spec: BoundSpec, point: OperatingPoint, objective: str, eps_BA: 
     return LimitSolve(spec, point, objective, eps_BA, label, int(seed), int(max_iter), float(tol), start_id,
                       tuple(float(v) for v in x), float(end.f) if defined else None, bool(end.feasible),
                       rms if defined else None, kept, int(res.info.get("iter_count", -1)),
-                      max(res.wall_s - build_s, 0.0), build_s, res.status)
+                      max(res.wall_s - build_s, 0.0), build_s, res.status, box_key(spec))
 
 
 def judge(spec: BoundSpec, point: OperatingPoint, x) -> dict:
