@@ -322,12 +322,10 @@ def section_synthesis(s: Study) -> dict:
 
 def section_limit(s: Study) -> dict:
     """The limit fronts (:mod:`studies.limit`) beside the atlas section's best networks, their Table 2
-    points checked against the bound section's J."""
+    points started from the bound section's optima and checked against its J."""
     d = s.out / "limit"
     atlas = _atlas_runs(s)
-    bound = _bound_run_at_point(s)
-    bound_J = {b["n"]: b["J"] for b in bound["degrees"] if b["J"] is not None} if bound else None
-    r = run_limit(point=s.point, out_dir=d, progress=s.progress, atlas=atlas or None, bound_J=bound_J,
+    r = run_limit(point=s.point, out_dir=d, progress=s.progress, atlas=atlas or None, bound=_bound_run_at_point(s),
                   scheduler=s.scheduler, **s.settings)
     return _relative({**jsonable(r), "files": {"png": [str(d / "limit_fronts.png"), str(d / "limit_gaps.png")],
                                                "md": str(d / "limit.md")}}, s.out)

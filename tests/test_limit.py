@@ -28,7 +28,7 @@ POINT = OperatingPoint.at()
 #: the networks of the small run: the wide box's best of one and two reactive elements (README)
 WIDE = [("R + C1", "a-c:R c-b:C1", {"R": 1e-3, "C1": 10.0}),
         ("C1 + (R | L1)", "a-c:C1 c-b:R c-b:L1", {"C1": 1.0, "R": 1e-3, "L1": 1e-3})]
-SMALL = dict(max_degree=2, points=5, starts=0, anchor_starts=1, scheduler="sync", progress=False,
+SMALL = dict(max_degree=2, points=5, starts=0, anchor_starts=1, table2_starts=0, scheduler="sync", progress=False,
              network_settings={"n_starts": 0, "anchor_starts": 2})
 
 
@@ -197,12 +197,17 @@ def test_resume_json_and_files(run):
 
 # ------------------------------------------------------------------ the CLI
 def test_cli_limit_json(tmp_path, capsys):
+    bound = tmp_path / "bound.json"
+    bound.write_text(json.dumps(run_bound(max_degree=0, starts=1, active=False, scheduler="sync",
+                                          out_dir=None).to_dict()))
     rc = main(["pareto", "--limit", "--max-degree", "0", "--points", "3", "--starts", "0", "--anchor-starts", "1",
-               "--scheduler", "sync", "--no-progress", "--out", str(tmp_path), "--json"])
+               "--bound", str(bound), "--scheduler", "sync", "--no-progress", "--out", str(tmp_path), "--json"])
     assert rc == 0
     d = json.loads(capsys.readouterr().out)
     assert [f["degree"] for f in d["limit"]] == [0] and d["networks"] == []
     assert d["checks"]["damper"]["ok"] and (tmp_path / "limit.jsonl").exists()
+    # the Table 2 point started from the bound's optimum: its J, never above it
+    assert d["checks"]["bound"]["ok"] and -1e-6 <= d["checks"]["bound"]["rel_diff"]["0"] <= 1e-12
 
 
 @pytest.mark.parametrize("argv, message", [

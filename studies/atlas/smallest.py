@@ -70,9 +70,9 @@ def _load(bound):
         raise InputError("the bound is not a bound.json (no operating point and degrees)") from None
 
 
-def bound_by_degree(bound, point: OperatingPoint) -> dict[int, float]:
+def bound_by_degree(bound, point: OperatingPoint, against: str = "the atlas's") -> dict[int, float]:
     """{degree: passive bound J} of ``bound`` (see :func:`_load`), checked to be at ``point`` (the box
-    aside: the bound has none).
+    aside: the bound has none; ``against`` names whose point that is, for the error).
 
     Examples
     --------
@@ -81,9 +81,12 @@ def bound_by_degree(bound, point: OperatingPoint) -> dict[int, float]:
     {1: 0.82}
     """
     theirs, degrees = _load(bound)
-    other = OperatingPoint.from_dict(theirs).replace(box=point.box)
+    try:
+        other = OperatingPoint.from_dict(theirs).replace(box=point.box)
+    except (KeyError, TypeError, ValueError, AttributeError):
+        raise InputError("the bound is not a bound.json (its operating point is not readable)") from None
     if other.key() != point.key():
-        raise InputError("the bound was computed at another operating point than the atlas's")
+        raise InputError(f"the bound was computed at another operating point than {against}")
     return {n: float(J) for n, J in sorted(degrees.items()) if J is not None}
 
 

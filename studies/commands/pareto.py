@@ -62,6 +62,13 @@ def register(sub):
     lim.add_argument("--per-degree", type=int_range(0, 100), default=L.DEFAULTS["per_degree"], metavar="K",
                      help="best atlas networks fronted per number of reactive elements and box "
                           f"(default {L.DEFAULTS['per_degree']})")
+    lim.add_argument("--bound", default=None, metavar="FILE",
+                     help="bound.json of `hmdv bound` at the same operating point: its optimum of each degree "
+                          "starts that degree's Table 2 point (BA <= BA_pas) and anchors, and the Table 2 points are "
+                          "checked against its J")
+    lim.add_argument("--table2-starts", type=int_range(0, STARTS_MAX), default=L.DEFAULTS["table2_starts"],
+                     metavar="K", help="random starts per branch at the Table 2 point (BA <= BA_pas) of a degree "
+                                       f"the bound does not seed (default {L.DEFAULTS['table2_starts']})")
     lim.add_argument("--atlas", default=None, metavar="PAPER_JSON[,WIDE_JSON]",
                      help="atlas.json files (hmdv atlas --out DIR [--box wide]) whose best networks are fronted; "
                           "default: the shipped best networks of the atlas at 20 m/s")
@@ -75,7 +82,7 @@ def _stem(args) -> str:
     return "pareto_netlist_" + hashlib.sha1(args.netlist.encode()).hexdigest()[:8]
 
 
-LIMIT_ONLY = ("max_degree", "full", "active", "atlas")
+LIMIT_ONLY = ("max_degree", "full", "active", "atlas", "bound")
 
 
 def run(args):
@@ -159,7 +166,8 @@ def run_limit(args):
         L.DEFAULTS["full_degree" if args.full else "max_degree"]
     r = L.run_limit(max_degree=degree, points=args.points, point=operating_point_from(args), active=args.active,
                     scheduler=args.scheduler, out_dir=args.out, progress=not args.no_progress, seed=args.seed,
-                    starts=args.starts, anchor_starts=args.anchor_starts, atlas=atlas, per_degree=args.per_degree)
+                    starts=args.starts, anchor_starts=args.anchor_starts, atlas=atlas, per_degree=args.per_degree,
+                    bound=args.bound, table2_starts=args.table2_starts)
     emit(args, {**r.summary(), "checks": r.checks, "wall_s": r.wall_s,
                 "files": {k: f"{args.out}/{v}" for k, v in L.FILES.items()}},
          L.markdown(r) + f"\n\nwritten to {args.out}/: {', '.join(L.FILES.values())}")

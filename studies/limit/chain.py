@@ -6,13 +6,19 @@ starts of a batch depend only on stored results, so a resumed run rebuilds the s
 finds them solved. The steps, for a degree n and each branch of the form:
 
 * **anchors** ``min BA`` and ``min DTL`` s.t. SWS <= SWS_pas, from ``anchor_starts`` random points,
-  the retuned damper (n = 0), the anchors of degree n-1 padded (exactly and nudged) and, for the
-  active chain, the passive anchor; the best of each is polished;
+  the retuned damper (n = 0), the bound's optimum of degree n (where given), the anchors of degree
+  n-1 padded (exactly and nudged) and, for the active chain, the passive anchor; the best of each is
+  polished;
 * **points** ``min DTL`` s.t. BA <= eps for each eps of the grid strictly between the anchors' BA:
   from the front point of degree n-1 at the same eps padded (exactly: the front of degree n is
-  then never above the one of degree n-1; and nudged), the passive point at the same eps (active
-  chain), the design of every network of n reactive elements at the same eps put into the form
-  (:func:`formulations.bound.embed.network_point`), and ``starts`` random points;
+  then never above the one of degree n-1; and nudged), the design of every network of n reactive
+  elements at the same eps put into the form (:func:`formulations.bound.embed.network_point`), and
+  ``starts`` random points. At the Table 2 eps (BA_pas) the passive chain adds the bound's optimum of
+  degree n (:mod:`.seeds`: a feasible start there, so the point is never above the bound's J), or,
+  without one, ``table2_starts`` random points. The active chain starts each eps from the passive
+  point of the same degree, branch and eps, exactly in the active form (:func:`formulations.bound.form.to_active`;
+  the active box holds the passive one's image, so the active front is never above the passive one),
+  instead of random points; random points only where the passive front has no point;
 * **sweep** from the DTL end down, each eps warm-started from its neighbour's best;
 * **repair** each eps from any solution found (any eps, any start) that is feasible there and better;
 * **polish** the best of the branches at IPOPT's tight tolerance;
@@ -65,8 +71,9 @@ class Chain:
     settings and the operating point.
     """
 
-    def __init__(self, engine, active: bool, passive: "Chain | None" = None):
+    def __init__(self, engine, active: bool, passive: "Chain | None" = None, seeds: dict | None = None):
         self.e, self.active, self.passive = engine, active, passive
+        self.seeds = {} if active else dict(seeds or {})  # degree -> BoundSeed (passive chain)
         self.anchor: dict[tuple, object] = {}       # (n, branch, objective) -> best LimitSolve
         self.chosen: dict[tuple, object] = {}       # (n, branch, eps_key) -> best LimitSolve
         self.eps: dict[int, list[float]] = {}       # n -> the eps solved at degree n
@@ -109,14 +116,14 @@ class Chain:
         rng = self.rng(spec.degree, spec.branch, tag)
         return [(f"random{i}", np.asarray(prob.random_start(rng), float)) for i in range(k)]
 
-    def padded(self, spec, rec, label):
-        """``rec`` (of a smaller or passive spec) padded into ``spec``: exactly, and nudged."""
+    def padded(self, spec, rec, label, nudge: bool = True):
+        """``rec`` (of a smaller or passive spec) padded into ``spec``: exactly, and (``nudge``) nudged."""
         prob = bound_problem(spec, self.e.point)
         x = np.asarray(prob.pad(np.asarray(rec.x, float), rec.spec), float)
         out = [(label, x)]
         # at the exact pad the new parameters are stationary (beta enters squared, a new state is
         # uncontrollable and unobservable): IPOPT needs a nudge to leave the smaller spec's optimum
-        if spec != rec.spec:
+        if nudge and spec != rec.spec:
             rng = self.rng(spec.degree, spec.branch, label + eps_key(rec.eps_BA))
             out.append((label + "~", np.clip(x + NUDGE * (1 + np.abs(x)) * rng.standard_normal(x.size),
                                              prob.lower, prob.upper)))
@@ -147,6 +154,7 @@ class Chain:
                 starts = self.randoms(spec, s.anchor_starts, f"anchor {obj}")
                 if n == 0 and not self.active:
                     starts.append(("damper", np.asarray(prob.damper_start(s.z0.damping_Ns_per_m), float)))
+                starts += self.seed_starts(spec)
                 for src in padding_sources(spec):
                     rec = self.anchor.get((n - 1, src, obj))
                     if rec is not None:
@@ -161,18 +169,34 @@ class Chain:
                   for b in branches(n) for obj in OBJECTIVES if (r := self.anchor.get((n, b, obj))) is not None])
 
     # -- the epsilon-constraint points of one degree ---------------------------------------------
+    def seed_starts(self, spec) -> list:
+        """The bound's optimum of this degree, where it is of this branch (exactly: it is in this form)."""
+        seed = self.seeds.get(spec.degree)
+        return [("bound", np.asarray(seed.x, float))] if seed is not None and seed.spec == spec else []
+
+    def is_table2(self, e) -> bool:
+        return self.e.table2_eps is not None and eps_key(e) == eps_key(self.e.table2_eps)
+
     def point_starts(self, spec, e):
-        """The independent starts of eps ``e``: padded from degree n-1, the passive point, random."""
+        """The independent starts of eps ``e``: padded from degree n-1, the bound's optimum (Table 2 eps),
+        the passive point (active chain; random points only where there is none), random."""
         n, out = spec.degree, []
         for src in padding_sources(spec):
             rec = self.chosen.get((n - 1, src, eps_key(e))) or self.anchor.get((n - 1, src, "BA"))
             if rec is not None:
                 out += self.padded(spec, rec, f"pad:{src}")
+        k = self.e.starts
         if self.active and self.passive is not None:
             rec = self.passive.chosen.get((n, spec.branch, eps_key(e)))
             if rec is not None:
-                out += self.padded(spec, rec, "passive")
-        out += self.randoms(spec, self.e.starts, eps_key(e))
+                # not stationary in the active form (no nudge needed), and kept if IPOPT does no better
+                out += self.padded(spec, rec, "passive", nudge=False)
+                k = 0
+        elif self.is_table2(e):
+            out += self.seed_starts(spec)
+            if n not in self.seeds:
+                k = max(k, self.e.table2_starts)
+        out += self.randoms(spec, k, eps_key(e))
         return out
 
     def solve_points(self, n, eps_values):

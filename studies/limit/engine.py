@@ -12,16 +12,18 @@ Order of a run (the chains are :class:`~studies.limit.chain.Chain`):
    least BA of the largest degree to the largest BA of any degree's least-DTL anchor;
 3. the network fronts on that grid (:func:`studies.pareto.network_front`: its anchors, then the
    grid's BA bounds between them), so that a network and the limit share their eps values;
-4. the passive fronts, degree by degree, each point started from the front below at the same eps, then
-   refined where a point of the front below or of a network of n reactive elements is not dominated
-   (started from that point's design);
-5. with ``active``: the same for any stable admittance, started from the passive points (the grid
-   extended to the active anchors' BA range);
+4. the passive fronts, degree by degree, each point started from the front below at the same eps (the
+   Table 2 eps also from the bound's optimum of its degree, :mod:`.seeds`), then refined where a point
+   of the front below or of a network of n reactive elements is not dominated (started from that
+   point's design);
+5. with ``active``: the same for any stable admittance, started from the passive points exactly (the
+   grid extended to the active anchors' BA range; random starts where the passive front has no point);
 6. the verdict on every front point's admittance, the gaps and the checks.
 """
 from __future__ import annotations
 
 import math
+import os
 import time
 from pathlib import Path
 
@@ -47,7 +49,8 @@ from . import gaps as G
 from .chain import Chain
 from .networks import NetworkStore, best_networks, network_fronts
 from .result import LimitFront, LimitPoint, LimitResult, NetworkGap
-from .settings import DEFAULTS, NETWORK_SETTINGS, RTOL
+from .seeds import bound_seeds
+from .settings import BOUND_RTOL, DEFAULTS, NETWORK_SETTINGS, RTOL
 from .solve import MAX_ITER, judge, solve_start
 from .store import LimitStore, VerdictRecord, VerdictStore, open_store
 
@@ -66,6 +69,9 @@ class _Engine:
         self.point, self.store, self.runner, self.bar, self.z0 = point, store, runner, bar, z0
         self.seed, self.max_iter = settings["seed"], settings["max_iter"]
         self.starts, self.anchor_starts = settings["starts"], settings["anchor_starts"]
+        self.table2_starts = settings["table2_starts"]
+        #: the grid's eps at BA_pas (the Table 2 point), once the grid is known
+        self.table2_eps = None
         self.counts = {"solved": 0, "resumed": 0}
 
     def batch(self, jobs) -> list:
@@ -81,10 +87,10 @@ class _Engine:
         return [self.store.get(k) for k in unique]
 
 
-def _validate(max_degree, points, starts, anchor_starts, max_iter, per_degree):
+def _validate(max_degree, points, starts, anchor_starts, max_iter, per_degree, table2_starts):
     for name, v, low in (("max_degree", max_degree, 0), ("points", points, 2), ("starts", starts, 0),
                          ("anchor_starts", anchor_starts, 0), ("max_iter", max_iter, 1),
-                         ("per_degree", per_degree, 0)):
+                         ("per_degree", per_degree, 0), ("table2_starts", table2_starts, 0)):
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
             raise InputError(f"{name} must be an integer >= {low}, got {v!r}")
 
@@ -134,7 +140,8 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
               progress: bool = True, seed: int = DEFAULTS["seed"], starts: int = DEFAULTS["starts"],
               anchor_starts: int = DEFAULTS["anchor_starts"], max_iter: int = MAX_ITER, atlas=None,
               networks: bool = True, per_degree: int = DEFAULTS["per_degree"], nine: bool = True,
-              network_settings: dict | None = None, bound_J: dict | None = None, write: bool = True) -> LimitResult:
+              network_settings: dict | None = None, bound=None, table2_starts: int = DEFAULTS["table2_starts"],
+              write: bool = True) -> LimitResult:
     """The limit fronts of degrees 0..``max_degree`` and the network fronts beside them.
 
     For each McMillan degree n the front of RMS body acceleration against RMS dynamic tyre load
@@ -160,8 +167,8 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
     progress : bool
         A tqdm bar on stderr.
     seed, starts, anchor_starts, max_iter : int
-        Seed of the random starts, random starts per point and branch and per anchor, IPOPT's
-        iteration limit.
+        Seed of the random starts, random starts per point and branch (of the active chain: only where
+        the passive front has no point at that eps) and per anchor, IPOPT's iteration limit.
     atlas : sequence, optional
         ``atlas.json`` paths or dicts (paper box, wide box): their best networks of each K are
         fronted; without, the shipped ones (:mod:`studies.limit.data`).
@@ -174,9 +181,12 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
     network_settings : dict, optional
         ``n_starts``, ``anchor_starts``, ``budget`` of the network fronts (default
         :data:`~studies.limit.settings.NETWORK_SETTINGS`).
-    bound_J : dict, optional
-        ``{n: J}`` of :func:`studies.run_bound` at this operating point, to check the Table 2 points
-        against.
+    bound : optional
+        :func:`studies.run_bound` at this operating point (a :class:`studies.BoundResult`, the dict of
+        its ``bound.json`` or that file's path): its optimum of each degree starts that degree's Table 2
+        point (eps = BA_pas) and its anchors, and the Table 2 points are checked against its J.
+    table2_starts : int, default 16
+        Random starts per branch at the Table 2 eps of a degree the bound does not seed.
     write : bool, default True
         Write the output files into ``out_dir``.
 
@@ -187,25 +197,28 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
     Raises
     ------
     formulations.InputError
-        A setting out of range, an unreadable atlas file, or no feasible admittance at all.
+        A setting out of range, an unreadable atlas or bound file (or a bound at another operating
+        point), or no feasible admittance at all.
 
     Examples
     --------
     The damper's front (degree 0) and the first-order one, no networks, in this process:
 
-    >>> r = run_limit(max_degree=1, points=3, starts=0, anchor_starts=0, networks=False, scheduler="sync",
-    ...               out_dir=None, progress=False)
+    >>> r = run_limit(max_degree=1, points=3, starts=0, anchor_starts=0, table2_starts=0, networks=False,
+    ...               scheduler="sync", out_dir=None, progress=False)
     >>> [f.degree for f in r.fronts], r.checks["nested"]["ok"]
     ([0, 1], True)
     """
-    t0 = time.perf_counter()
-    _validate(max_degree, points, starts, anchor_starts, max_iter, per_degree)
+    t0, load0 = time.perf_counter(), _load_avg()
+    _validate(max_degree, points, starts, anchor_starts, max_iter, per_degree, table2_starts)
     point = point if point is not None else OperatingPoint.at()
+    seeds = bound_seeds(bound, point) if bound is not None else {}
     atlases = [load_atlas(a) for a in (atlas or ())]
     nets, notes = best_networks(atlases, max_degree, per_degree, point, nine) if networks else ([], [])
     settings = {"max_degree": int(max_degree), "points": int(points), "starts": int(starts),
                 "anchor_starts": int(anchor_starts), "max_iter": int(max_iter), "seed": int(seed),
                 "active": bool(active), "per_degree": int(per_degree), "networks": bool(networks),
+                "table2_starts": int(table2_starts), "bound_seeds": {n: sd.J for n, sd in sorted(seeds.items())},
                 "network_settings": {**NETWORK_SETTINGS, **(network_settings or {}), "seed": int(seed)}}
     out = Path(out_dir) if out_dir is not None else None
     store = open_store(LimitStore, None if out is None else out / "limit.jsonl")
@@ -218,12 +231,13 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
     with TaskRunner(scheduler) as runner:
         try:
             eng = _Engine(point, settings, store, runner, bar, z0)
-            passive = Chain(eng, False)
+            passive = Chain(eng, False, seeds=seeds)
             t = time.perf_counter()
             for n in range(max_degree + 1):
                 bar.set_postfix_str(f"anchors n={n}")
                 passive.anchors(n)
             grid = _grid(passive, max_degree, points, base)
+            eng.table2_eps = next((float(e) for e in grid if math.isclose(e, base["BA"], rel_tol=1e-12)), None)
             stage_s["anchors_and_grid"] = time.perf_counter() - t
             t = time.perf_counter()
             bar.set_postfix_str("network fronts")
@@ -258,7 +272,7 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
     lim = tuple(_front(passive, n, base, verdicts) for n in range(max_degree + 1))
     alim = tuple(_front(act, n, base, verdicts) for n in range(max_degree + 1)) if act else ()
     gaps = tuple(_gap(fronts[net.label], net, lim) for net in nets if net.label in fronts)
-    checks = _checks(lim, alim, gaps, point, bound_J)
+    checks = _checks(lim, alim, gaps, point, {n: sd.J for n, sd in seeds.items()})
     result = LimitResult(point=point, settings=settings, grid=tuple(map(float, grid)),
                          active_grid=tuple(map(float, agrid)), fronts=lim, active=alim, networks=gaps,
                          checks=checks, baseline_rms={k: float(v) for k, v in base.items()},
@@ -267,12 +281,20 @@ def run_limit(max_degree: int = DEFAULTS["max_degree"], points: int = DEFAULTS["
                          reference_point=tuple(REFERENCE_POINT), notes=tuple(notes),
                          n_solved=eng.counts["solved"], n_resumed=eng.counts["resumed"],
                          wall_s=time.perf_counter() - t0, cluster_startup_s=startup, scheduler=label,
-                         stage_s=stage_s)
+                         stage_s=stage_s, load_avg=None if load0 is None or (load1 := _load_avg()) is None
+                         else (load0, load1))
     if write and out is not None:
         from .output import write_outputs  # matplotlib: only when files are written
 
         write_outputs(result, out)
     return result
+
+
+def _load_avg() -> tuple[float, float, float] | None:
+    try:
+        return tuple(round(v, 2) for v in os.getloadavg())
+    except (AttributeError, OSError):  # not every system tells
+        return None
 
 
 def _verdicts(chains, max_degree, point, runner, vstore) -> dict:
@@ -365,8 +387,8 @@ def _checks(lim, alim, gaps, point, bound_J) -> dict:
     if bound_J:
         rel = {int(n): (t2.get(int(n)) / J - 1.0) if t2.get(int(n)) is not None and J else None
                for n, J in bound_J.items() if int(n) in t2}
-        out["bound"] = {"ok": all(r is not None and abs(r) <= 1e-5 for r in rel.values()), "bound_J": dict(bound_J),
-                        "rel_diff": rel}
+        out["bound"] = {"ok": all(r is not None and abs(r) <= BOUND_RTOL for r in rel.values()),
+                        "rtol": BOUND_RTOL, "bound_J": dict(bound_J), "rel_diff": rel}
     return out
 
 

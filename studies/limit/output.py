@@ -15,14 +15,18 @@ from .result import LimitResult
 
 
 def rows(r: LimitResult) -> list[dict]:
-    """One row per front (limit and network): degree, hypervolume, ranges, Table 2 point, gaps."""
+    """One row per front (limit and network): degree, hypervolume, ranges, Table 2 point (and, for a
+    passive limit front, the bound's J and the relative difference to it, where a bound was given), gaps."""
     out = []
+    bound = r.checks.get("bound") or {}
     for f in r.fronts + r.active:
         pts = f.points
+        J = None if f.active else bound.get("bound_J", {}).get(f.degree)
         out.append({"front": f"limit n={f.degree}" + (" active" if f.active else ""), "degree": f.degree,
                     "points": len(pts), "hypervolume": f.hypervolume,
                     "BA_min": min((p.ba for p in pts), default=None), "DTL_min": min((p.dtl for p in pts), default=None),
-                    "table2_J": None if f.table2 is None else f.table2.ratios["DTL"], "max_gap": None,
+                    "table2_J": None if f.table2 is None else f.table2.ratios["DTL"], "bound_J": J,
+                    "bound_rel": None if J is None else bound["rel_diff"].get(f.degree), "max_gap": None,
                     "mean_gap": None, "reach": None, "end": None})
     for g in r.networks:
         pts = g.front.points
@@ -30,7 +34,7 @@ def rows(r: LimitResult) -> list[dict]:
                     "hypervolume": g.front.hypervolume, "BA_min": min((p.ba for p in pts), default=None),
                     "DTL_min": min((p.dtl for p in pts), default=None),
                     "table2_J": None if g.front.paper_point is None else g.front.paper_point.ratios["DTL"],
-                    "max_gap": g.max_gap, "mean_gap": g.mean_gap, "reach": g.reach, "end": g.end})
+                    "bound_J": None, "bound_rel": None, "max_gap": g.max_gap, "mean_gap": g.mean_gap, "reach": g.reach, "end": g.end})
     return out
 
 
@@ -48,20 +52,58 @@ def markdown(r: LimitResult) -> str:
                "same BA grid; gap = relative BA excess over the limit of the network's degree at equal DTL; "
                f"'reach' = share of the network's points within {_pct(1e-3)} of it.", "",
              ]
-    head = ["front", "degree", "points", "hypervolume", "BA min (m/s^2)", "DTL min (N)", "J at BA_pas", "max gap",
-            "mean gap", "reach", "largest gap at"]
-    lines += table([[w["front"], w["degree"], w["points"], f"{w['hypervolume']:.5f}", cell(w["BA_min"], ".4f"),
-                     cell(w["DTL_min"], ".1f"), cell(w["table2_J"], ".6f"), _pct(w["max_gap"]), _pct(w["mean_gap"]),
-                     "-" if w["reach"] is None else f"{100 * w['reach']:.0f}%", w["end"] or "-"] for w in rows(r)],
-                   head)
     c = r.checks
+    bound = "bound" in c
+    head = ["front", "degree", "points", "hypervolume", "BA min (m/s^2)", "DTL min (N)", "J at BA_pas"] + \
+        (["bound J", "vs bound"] if bound else []) + ["max gap", "mean gap", "reach", "largest gap at"]
+    lines += table([[w["front"], w["degree"], w["points"], f"{w['hypervolume']:.5f}", cell(w["BA_min"], ".4f"),
+                     cell(w["DTL_min"], ".1f"), cell(w["table2_J"], ".6f")]
+                    + ([cell(w["bound_J"], ".6f"), cell(w["bound_rel"], "+.1e")] if bound else [])
+                    + [_pct(w["max_gap"]), _pct(w["mean_gap"]),
+                       "-" if w["reach"] is None else f"{100 * w['reach']:.0f}%", w["end"] or "-"] for w in rows(r)],
+                   head)
     lines += ["", "Checks (tolerance " + f"{c['rtol']:g}" + "): "
               + "; ".join(f"{k.replace('_', ' ')} {'ok' if v['ok'] else 'FAILED'}" for k, v in c.items()
                           if isinstance(v, dict) and "ok" in v) + "."]
-    lines.append(f"{r.n_solved} solves ({r.n_resumed} resumed), {r.wall_s:.1f} s on {r.scheduler}.")
+    failed = {k: {n: len(v) for n, v in c[k]["undominated"].items() if v}
+              for k in ("nested", "networks_below", "active_below_passive") if k in c and not c[k]["ok"]}
+    for k, v in failed.items():
+        lines.append(f"{k.replace('_', ' ')}: points not dominated: " + ", ".join(f"{n}: {m}" for n, m in v.items()))
+    if bound:
+        lines.append(f"Table 2 points against the bound: largest relative difference "
+                     f"{cell(max((abs(v) for v in c['bound']['rel_diff'].values() if v is not None), default=None), '.1e')}"
+                     f" (tolerance {c['bound']['rtol']:g}); the bound's optimum seeded degrees "
+                     f"{', '.join(str(n) for n in r.settings.get('bound_seeds', {})) or 'none'}.")
+    lines.append(settings_text(r.settings))
+    lines.append(f"{r.n_solved} solves ({r.n_resumed} resumed), {r.wall_s:.1f} s on {r.scheduler}"
+                 + (f" (start-up {r.cluster_startup_s:.1f} s)" if r.cluster_startup_s else "")
+                 + (": " + ", ".join(f"{k.replace('_', ' ')} {v:.0f} s" for k, v in r.stage_s.items())
+                    if r.stage_s else "")
+                 + ("" if r.load_avg is None else
+                    f"; load average (1, 5, 15 min) at the start {_load(r.load_avg[0])}, at the end "
+                    f"{_load(r.load_avg[1])}") + ".")
     for note in r.notes:
         lines.append(f"_{note}._")
     return "\n".join(lines)
+
+
+def _load(v) -> str:
+    return ", ".join(f"{x:.2f}" for x in v)
+
+
+def settings_text(s: dict) -> str:
+    """The run's settings in words.
+
+    >>> settings_text({"max_degree": 2, "points": 8, "starts": 1, "anchor_starts": 2, "table2_starts": 4,
+    ...                "active": False, "max_iter": 300, "seed": 0})
+    'Degrees 0..2, 8 points of the shared BA grid, 1 random start per point and branch, 2 per anchor, 4 at the Table 2 point of a degree the bound does not seed; IPOPT at most 300 iterations per start, seed 0.'
+    """
+    k = s["starts"]
+    return (f"Degrees 0..{s['max_degree']}, {s['points']} points of the shared BA grid, {k} random start"
+            f"{'s' if k != 1 else ''} per point and branch"
+            + (" (active fronts: only where the passive front has no point)" if s.get("active") else "")
+            + f", {s['anchor_starts']} per anchor, {s.get('table2_starts', 0)} at the Table 2 point of a degree the "
+              f"bound does not seed; IPOPT at most {s['max_iter']} iterations per start, seed {s['seed']}.")
 
 
 def write_csv(path, r: LimitResult) -> Path:
@@ -188,4 +230,4 @@ def write_outputs(r: LimitResult, out_dir) -> dict:
     return {k: [str(p) for p in v] if isinstance(v, list) else str(v) for k, v in files.items()}
 
 
-__all__ = ["FILES", "markdown", "plot_fronts", "plot_gaps", "rows", "write_csv", "write_outputs"]
+__all__ = ["FILES", "markdown", "plot_fronts", "plot_gaps", "rows", "settings_text", "write_csv", "write_outputs"]

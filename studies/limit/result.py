@@ -166,6 +166,9 @@ class LimitResult:
     scheduler : str
     stage_s : dict
         Wall time of each stage (anchors and grid, network fronts, passive and active fronts, verdicts).
+    load_avg : tuple, optional
+        The machine's load average (1, 5, 15 min) at the start and at the end of the run (None where the
+        system does not tell), to read the wall times by.
 
     Examples
     --------
@@ -194,6 +197,7 @@ class LimitResult:
     cluster_startup_s: float = 0.0
     scheduler: str = ""
     stage_s: dict = field(default_factory=dict)
+    load_avg: tuple | None = None
 
     def front(self, degree: int, active: bool = False) -> LimitFront | None:
         return next((f for f in (self.active if active else self.fronts) if f.degree == degree), None)
@@ -214,7 +218,8 @@ class LimitResult:
                 "networks": [g.to_dict() for g in self.networks], "checks": self.checks, "notes": list(self.notes),
                 "n_solved": self.n_solved, "n_resumed": self.n_resumed, "wall_s": self.wall_s,
                 "cluster_startup_s": self.cluster_startup_s, "scheduler": self.scheduler,
-                "stage_s": dict(self.stage_s)}
+                "stage_s": dict(self.stage_s), "load_avg": None if self.load_avg is None else
+                [list(v) for v in self.load_avg]}
 
 
 __all__ = ["LimitFront", "LimitPoint", "LimitResult", "NetworkGap"]
