@@ -11,7 +11,8 @@ designs, each point from several starts, every point re-evaluated by the numpy p
 admittance judged by the project's positive-real verdict.
 
 Modules: :mod:`.settings`, :mod:`.record` and :mod:`.store` (checkpoints), :mod:`.solve` (one start,
-one Dask task), :mod:`.chain` (the fronts of one chain, degree by degree), :mod:`.networks` (which
+one Dask task), :mod:`.seeds` (the bound's optima as starts of the Table 2 points), :mod:`.chain` (the
+fronts of one chain, degree by degree), :mod:`.networks` (which
 networks, their fronts), :mod:`.gaps` (gaps and checks), :mod:`.result`, :mod:`.engine`
 (:func:`run_limit`), :mod:`.output` (table, CSV, JSON, figures), :mod:`.data` (the shipped best
 atlas networks).
