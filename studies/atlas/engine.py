@@ -118,20 +118,23 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     bar = tqdm(total=len(networks), initial=len(networks) - len(todo), desc="atlas", unit="network",
                disable=not progress, leave=False)
     timing: dict = {}
-    try:
-        # the smallest networks first: an interrupted run of a large set has then answered the
-        # smallest-network question for every size it finished (the tail of one large task is short
-        # beside thousands of tasks)
-        todo.sort(key=lambda n: (n.n_elements, n.n_R))
-        for res in solve_networks(todo, point, starts=starts, seed=seed, max_iter=max_iter,
-                                  explore_route=explore_route, explorer=explorer, scheduler=scheduler, timing=timing):
-            store.add(res)
-            bar.set_postfix_str(res.name, refresh=False)
-            bar.update(1)
-    finally:
-        bar.close()
-    results = tuple(store.get(key[net.name]) for net in networks)
-    results = checked_exactly(results, out / "atlas_exact.jsonl", scheduler, progress, timing)
+    # one runner for the solves and the exact checks: one cluster start
+    with TaskRunner(scheduler) as run:
+        try:
+            # the smallest networks first: an interrupted run of a large set has then answered the
+            # smallest-network question for every size it finished (the tail of one large task is short
+            # beside thousands of tasks)
+            todo.sort(key=lambda n: (n.n_elements, n.n_R))
+            for res in solve_networks(todo, point, starts=starts, seed=seed, max_iter=max_iter,
+                                      explore_route=explore_route, explorer=explorer, runner=run):
+                store.add(res)
+                bar.set_postfix_str(res.name, refresh=False)
+                bar.update(1)
+        finally:
+            bar.close()
+        results = tuple(store.get(key[net.name]) for net in networks)
+        results = checked_exactly(results, out / "atlas_exact.jsonl", run, progress, timing)
+        timing["cluster_startup_s"] = run.startup_s
     fams, z0_star = families(results), best_damper(point)
     settings = {"max_reactive": int(max_reactive), "max_resistors": int(max_resistors),
                 "max_elements": int(min(max_reactive + max_resistors, MAX_ELEMENTS) if max_elements is None
@@ -149,10 +152,9 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     return result
 
 
-def checked_exactly(results, path, scheduler: str | None = None, progress: bool = False,
-                    timing: dict | None = None) -> tuple:
+def checked_exactly(results, path, runner: TaskRunner, progress: bool = False, timing: dict | None = None) -> tuple:
     """``results`` with the exact check of each optimum applied (:mod:`.exact_check`): the checks not in
-    the checkpoint ``path`` yet are made, one task per record, and added to it."""
+    the checkpoint ``path`` yet are made, one task per record on ``runner``, and added to it."""
     store = ExactStore(path)
     todo = [r for r in results if r.key() not in store]
     if todo:
@@ -160,10 +162,9 @@ def checked_exactly(results, path, scheduler: str | None = None, progress: bool 
                    disable=not progress, leave=False)
         t0 = time.perf_counter()
         try:
-            with TaskRunner(scheduler) as run:
-                for chk in run.completed(check, [(r,) for r in todo]):
-                    store.add(chk)
-                    bar.update(1)
+            for chk in runner.completed(check, [(r,) for r in todo]):
+                store.add(chk)
+                bar.update(1)
         finally:
             bar.close()
         if timing is not None:
@@ -190,10 +191,10 @@ def sample_networks(networks, size: int, seed: int = DEFAULT_SEED) -> tuple:
 
 def solve_networks(networks, point: OperatingPoint, *, starts: int = DEFAULT_STARTS, seed: int = DEFAULT_SEED,
                    max_iter: int = MAX_ITER, explore_route: str = EXPLORE_ROUTE, explorer: str = EXPLORER,
-                   scheduler: str | None = None, timing: dict | None = None):
+                   scheduler: str | None = None, timing: dict | None = None, runner: TaskRunner | None = None):
     """Yield :func:`~studies.atlas.solve.solve_network` of each network as it finishes (any order),
-    one task per network on ``scheduler`` (:class:`studies.cluster.TaskRunner`); the runner's
-    start-up time goes to ``timing["cluster_startup_s"]``.
+    one task per network on ``scheduler`` (:class:`studies.cluster.TaskRunner`), or on an open
+    ``runner``; the start-up time of a runner of its own goes to ``timing["cluster_startup_s"]``.
 
     Examples
     --------
@@ -202,6 +203,9 @@ def solve_networks(networks, point: OperatingPoint, *, starts: int = DEFAULT_STA
     ['R']
     """
     args = (point, starts, seed, max_iter, explore_route, explorer)
+    if runner is not None:
+        yield from runner.completed(solve_network, [(net, *args) for net in networks])
+        return
     with TaskRunner(scheduler) as run:
         yield from run.completed(solve_network, [(net, *args) for net in networks])
         if timing is not None:
