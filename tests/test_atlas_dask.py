@@ -87,9 +87,7 @@ def cluster():
 def test_the_cluster_gives_the_local_results(cluster, tmp_path):
     address, _ = cluster
     remote = run_atlas(scheduler=address, out_dir=tmp_path / "remote", **SMALL)
-    # in-process: the reference shares no Dask with the run it checks (the LocalCluster default is the
-    # README's example and the study's path)
-    local = run_atlas(scheduler="sync", out_dir=tmp_path / "local", **SMALL)
+    local = run_atlas(scheduler=None, out_dir=tmp_path / "local", **SMALL)
     assert remote.n_solved == local.n_solved == len(enumerate_networks(2))
     a, b = ({r.name: r for r in x.networks} for x in (remote, local))
     assert a.keys() == b.keys()
