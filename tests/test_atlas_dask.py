@@ -86,9 +86,12 @@ def cluster():
 
 def test_the_cluster_gives_the_local_results(cluster, tmp_path):
     address, _ = cluster
-    remote = run_atlas(scheduler=address, out_dir=tmp_path / "remote", **SMALL)
-    local = run_atlas(scheduler=None, out_dir=tmp_path / "local", **SMALL)
-    assert remote.n_solved == local.n_solved == len(enumerate_networks(2))
+    # the five networks of one reactive element: the comparison needs no more (the killed-worker test
+    # below runs the larger set on the same cluster)
+    small = dict(SMALL, max_reactive=1)
+    remote = run_atlas(scheduler=address, out_dir=tmp_path / "remote", **small)
+    local = run_atlas(scheduler=None, out_dir=tmp_path / "local", **small)
+    assert remote.n_solved == local.n_solved == len(enumerate_networks(1))
     a, b = ({r.name: r for r in x.networks} for x in (remote, local))
     assert a.keys() == b.keys()
     for name in a:
