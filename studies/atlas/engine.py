@@ -133,7 +133,7 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
         finally:
             bar.close()
         results = tuple(store.get(key[net.name]) for net in networks)
-        results = checked_exactly(results, out / "atlas_exact.jsonl", run, progress, timing)
+        results = checked_exactly(results, out / "atlas_exact.jsonl", run, progress)
         timing["cluster_startup_s"] = run.startup_s
     fams, z0_star = families(results), best_damper(point)
     settings = {"max_reactive": int(max_reactive), "max_resistors": int(max_resistors),
@@ -152,7 +152,7 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     return result
 
 
-def checked_exactly(results, path, runner: TaskRunner, progress: bool = False, timing: dict | None = None) -> tuple:
+def checked_exactly(results, path, runner: TaskRunner, progress: bool = False) -> tuple:
     """``results`` with the exact check of each optimum applied (:mod:`.exact_check`): the checks not in
     the checkpoint ``path`` yet are made, one task per record on ``runner``, and added to it."""
     store = ExactStore(path)
@@ -160,15 +160,12 @@ def checked_exactly(results, path, runner: TaskRunner, progress: bool = False, t
     if todo:
         bar = tqdm(total=len(results), initial=len(results) - len(todo), desc="exact check", unit="network",
                    disable=not progress, leave=False)
-        t0 = time.perf_counter()
         try:
             for chk in runner.completed(check, [(r,) for r in todo]):
                 store.add(chk)
                 bar.update(1)
         finally:
             bar.close()
-        if timing is not None:
-            timing["exact_check_s"] = time.perf_counter() - t0
     return tuple(apply(r, store.get(r.key())) for r in results)
 
 

@@ -13,13 +13,13 @@ solving again.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, replace
-
-import numpy as np
 
 from formulations.h2.lyapunov import RMS
 from formulations.model.netlist import Netlist
 from formulations.problems import table2 as t2
+from solvers.problem import Evaluation
 
 from ..store import JsonlStore
 from .record import NetworkResult
@@ -67,8 +67,6 @@ class ExactStore(JsonlStore):
 
 def check(result: NetworkResult) -> ExactCheck:
     """The exact RMS at ``result``'s values and the numpy path's largest relative difference from it."""
-    import time
-
     from formulations.h2.exact import exact_rms
 
     t0 = time.process_time()
@@ -94,9 +92,9 @@ def apply(result: NetworkResult, exact: ExactCheck | None) -> NetworkResult:
         return replace(result, feasible=False, J=None, violation=None, rms=None, exact_rel_error=math.inf,
                        numeric_rms=numeric, reduction=None)
     problem = t2.table2_problem(Netlist.parse(result.netlist), result.point)
-    J, g = problem.objective_and_constraints(exact.rms)
-    feasible = bool(np.all(g <= 0.0))
-    return replace(result, feasible=feasible, J=float(J), violation=float(np.sum(np.maximum(g, 0.0))),
+    ev = Evaluation(*problem.objective_and_constraints(exact.rms))
+    feasible = ev.feasible
+    return replace(result, feasible=feasible, J=float(ev.f), violation=float(ev.violation),
                    rms=exact.rms, exact_rel_error=exact.max_rel_error if exact.max_rel_error is not None else math.inf,
                    numeric_rms=numeric, reduction=result.reduction if feasible else None)
 
