@@ -131,14 +131,22 @@ def test_bott_duffin_sub_functions_stay_positive_real_and_drop_two_degrees(degre
 
 
 # -- round trips through the atlas ----------------------------------------------------------------------
-def _round_trip(net, rng, spread=2.0):
+def _round_trip(net, rng, spread=2.0, networks=None):
+    """The function of ``net`` at random values, synthesised: exact, and no larger than ``net`` where step 3
+    applies. With ``networks=[net]`` a realisation of ``net``'s own structure ends the test; where the fit
+    of it misses, the default candidates (the whole atlas of the degree) must still do as well."""
     netlist = Netlist.parse(net.netlist)
     values = {k: float(np.exp(rng.uniform(-spread, spread))) for k in netlist.names}
     y = Admittance.from_netlist(netlist, values)
-    s = synthesise_all(y.num.all_coeffs(), y.den.all_coeffs())
+    coeffs = y.num.all_coeffs(), y.den.all_coeffs()
+    s = synthesise_all(*coeffs, networks=networks)
+    applies = s.target.degree == net.n_L + net.n_C      # step 3 applies: the network itself is a candidate
+    if networks is not None and applies and not any(
+            r.method != "bott-duffin" and canonical_name(r.netlist) == net.name for r in s.realisations):
+        s = synthesise_all(*coeffs)
     best = s.best
     assert _exact(best, y.num, y.den) < 1e-12
-    if s.target.degree == net.n_L + net.n_C:      # step 3 applies: the network itself is a candidate
+    if applies:
         assert best.n_elements <= len(netlist.names), (net.name, best.name)
     return s
 
@@ -158,7 +166,10 @@ EVERY = [n for n in enumerate_networks(4) if n.irreducible and n.n_L + n.n_C >= 
 @pytest.mark.slow
 @pytest.mark.parametrize("index", range(len(EVERY)), ids=[n.name for n in EVERY])
 def test_round_trip_every_atlas_network(index):
-    _round_trip(EVERY[index], np.random.default_rng(2026 + index))
+    """Every irreducible network, its own structure offered first (216 of the 223 are realised so; the fit
+    misses 7, e.g. ``C1 + (L1 | (C2 + (R | C3)))``, at every seed tried, and the whole atlas of the degree
+    then gives another network of the same size). The default candidates alone: :data:`SAMPLE`."""
+    _round_trip(EVERY[index], np.random.default_rng(2026 + index), networks=[EVERY[index]])
 
 
 def test_round_trip_at_the_paper_box_extremes():
