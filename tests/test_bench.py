@@ -398,6 +398,8 @@ def test_optiprofiler_benchmark_runs_its_own_profiles_on_the_table2_library(tmp_
                         constraints=[NonlinearConstraint(cub, -np.inf, 0.0)], options={"maxfev": 50}).x
 
     scores = optiprofiler.benchmark([cobyla, cobyqa], plibs=["hmdv_table2"], problem_names=["Z7", "Z9"], ptype="n",
-                                    maxdim=10, max_eval_factor=10, n_jobs=1, savepath=str(tmp_path), silent=True)[0]
+                                    maxdim=10, max_eval_factor=10, n_jobs=1, savepath=str(tmp_path), silent=True,
+                                    # its plots are most of its time: one tolerance, no per-problem histories
+                                    draw_hist_plots="none", max_tol_order=1, summarize_data_profiles=False)[0]
     assert scores.shape == (2,) and np.all(np.isfinite(scores)) and scores.max() > 0
     assert list(tmp_path.rglob("*.pdf"))
