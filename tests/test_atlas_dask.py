@@ -108,8 +108,9 @@ def test_a_worker_killed_mid_run_loses_nothing(cluster, tmp_path):
     address, workers = cluster
     store = tmp_path / "atlas.jsonl"
     box = {}
+    # one start per network: the bookkeeping is under test, not the optima
     runner = threading.Thread(target=lambda: box.update(result=run_atlas(scheduler=address, out_dir=tmp_path,
-                                                                         **SMALL)))
+                                                                         **dict(SMALL, starts=1))))
     runner.start()
     total = len(enumerate_networks(2))
     deadline = time.monotonic() + 120
