@@ -80,7 +80,8 @@ def test_an_interrupted_study_resumes_per_grid_point(tmp_path, monkeypatch):
     assert calls == [points[0].slug, points[1].slug, points[1].slug]
     assert res["n_solved"] == 1 and len(res["rows"]) == 2
     assert all((tmp_path / f"motor.{ext}").exists() for ext in ("md", "json", "csv", "png"))
-    again = run.run_motor(quick=True, scheduler="sync", out_dir=tmp_path, progress=False, write=False)
+    again = run.run_motor(quick=True, scheduler="sync", out_dir=tmp_path, progress=False, write=False,
+                          with_bound=False)
     assert again["n_solved"] == 0 and len(calls) == 3
 
 
