@@ -31,12 +31,34 @@ CONNECT_TIMEOUT_S = 5.0
 INTERRUPT_CLOSE_S = 3
 
 
-def start_local_cluster():
-    """A new ``distributed.LocalCluster`` of :data:`LOCAL_WORKERS` single-threaded worker processes."""
+#: TCP timeout of a local cluster's connections. Beside other work (the run at low priority) its event
+#: loops can be starved longer than distributed's 30 s default, which dropped the client's connection
+#: and ended an Atlas II run after 40 s; on one machine a peer that is gone shows up as a dead process.
+LOCAL_TCP_TIMEOUT = "3600s"
+
+
+def _local_timeouts():
+    import dask
+
+    return dask.config.set({"distributed.comm.timeouts.tcp": LOCAL_TCP_TIMEOUT})
+
+
+def start_local_cluster(n_workers: int = LOCAL_WORKERS):
+    """A new ``distributed.LocalCluster`` of ``n_workers`` single-threaded worker processes (their
+    connections with :data:`LOCAL_TCP_TIMEOUT`)."""
     from distributed import LocalCluster  # heavy: only a distributed run needs it
 
-    return LocalCluster(n_workers=LOCAL_WORKERS, threads_per_worker=1, processes=True,
-                        dashboard_address=None, silence_logs=logging.ERROR)
+    with _local_timeouts():     # the worker processes take the setting with them
+        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                            dashboard_address=None, silence_logs=logging.ERROR)
+
+
+def local_client(cluster):
+    """A ``distributed.Client`` of a cluster of :func:`start_local_cluster`, with its timeout."""
+    from distributed import Client
+
+    with _local_timeouts():
+        return Client(cluster)
 
 
 class SchedulerUnreachable(InputError):
@@ -146,7 +168,7 @@ class TaskRunner:
         t0 = time.perf_counter()
         if self.scheduler is None:
             self._cluster = start_local_cluster()
-            self._client = Client(self._cluster)
+            self._client = local_client(self._cluster)
         else:
             self._client = _connect_client(self.scheduler, self.connect_timeout_s)
         self.startup_s = time.perf_counter() - t0
@@ -202,4 +224,4 @@ class TaskRunner:
 
 
 __all__ = ["CONNECT_TIMEOUT_S", "LOCAL_WORKERS", "SchedulerUnreachable", "SharedCluster", "TaskRunner",
-           "probe_scheduler", "start_local_cluster"]
+           "local_client", "probe_scheduler", "start_local_cluster"]

@@ -181,7 +181,12 @@ def test_nsga2_peer_feasible_nondominated():
 @pytest.mark.dask
 def test_protection_on_dask_local_cluster():
     """The protection solves pickle to Dask workers and come back."""
+    from studies.cluster import LOCAL_TCP_TIMEOUT
+
     with P.dask_client(None, n_workers=1) as client:
+        # the local cluster's long TCP timeout reached the worker process (a starved loop must not cut it)
+        assert set(client.run(lambda: __import__("dask").config.get("distributed.comm.timeouts.tcp")).values()) \
+            == {LOCAL_TCP_TIMEOUT}
         front = P.network_front(pareto_problem("Z9"), client=client, points=3, n_starts=1, anchor_starts=2,
                                 budget=150)
     assert front.settings["dask"] and any(p.origin in ("sweep", "protection", "repair") for p in front.points)

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import contextlib
-import logging
 import os
 
 import numpy as np
@@ -11,6 +10,7 @@ from formulations.errors import InputError
 from solvers import Result
 from solvers.multistart import sobol_starts
 
+from ..cluster import local_client, start_local_cluster
 from .adapter import ipopt_solve
 
 
@@ -31,16 +31,14 @@ def dask_client(scheduler=None, n_workers=None):
     if scheduler == "sync":
         yield None
         return
-    from distributed import Client, LocalCluster   # heavy: imported only when a cluster is wanted
+    from distributed import Client   # heavy: imported only when a cluster is wanted
 
     if isinstance(scheduler, Client):
         yield scheduler
         return
     if scheduler is None:
-        n = n_workers or max(1, min(os.cpu_count() or 1, 2))
-        cluster = LocalCluster(n_workers=n, processes=True, threads_per_worker=1, dashboard_address=None,
-                               silence_logs=logging.ERROR)
-        client = Client(cluster)
+        cluster = start_local_cluster(n_workers or max(1, min(os.cpu_count() or 1, 2)))
+        client = local_client(cluster)
         try:
             yield client
         finally:
