@@ -5,6 +5,12 @@ STAMP := $(VENV)/.installed
 
 .PHONY: study test test-fast docs clean
 
+# pip installs without compiling (--no-compile: 80 s saved); each module used is then compiled on its
+# first import and kept, which an environment with PYTHONDONTWRITEBYTECODE set would forbid: every
+# Python process of the tests (xdist and Dask workers, CLI subprocesses) would compile the whole stack
+# again, about 9 CPU seconds each
+unexport PYTHONDONTWRITEBYTECODE
+
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
