@@ -15,7 +15,8 @@ from pathlib import Path
 import pytest
 
 from formulations.atlas import enumerate_networks
-from studies.atlas import run_atlas
+from formulations.operating_point import OperatingPoint
+from studies.atlas import run_atlas, solve_networks
 
 pytestmark = [pytest.mark.dask, pytest.mark.slow]
 
@@ -86,11 +87,11 @@ def cluster():
 
 def test_the_cluster_gives_the_local_results(cluster, tmp_path):
     address, _ = cluster
-    # the five networks of one reactive element: the comparison needs no more (the killed-worker test
-    # below runs the larger set on the same cluster)
+    # the five networks of one reactive element against this process: the comparison needs no more (the
+    # killed-worker test below runs the larger set on the same cluster)
     small = dict(SMALL, max_reactive=1)
     remote = run_atlas(scheduler=address, out_dir=tmp_path / "remote", **small)
-    local = run_atlas(scheduler=None, out_dir=tmp_path / "local", **small)
+    local = run_atlas(scheduler="sync", out_dir=tmp_path / "local", **small)
     assert remote.n_solved == local.n_solved == len(enumerate_networks(1))
     a, b = ({r.name: r for r in x.networks} for x in (remote, local))
     assert a.keys() == b.keys()
@@ -102,6 +103,11 @@ def test_the_cluster_gives_the_local_results(cluster, tmp_path):
         else:
             assert abs(ra.J - rb.J) <= 1e-9 * abs(rb.J), (name, ra.J, rb.J)
         assert ra.reduces_to == rb.reduces_to and ra.positive_real == rb.positive_real, name
+    # an infeasible network whose least-violating point moved with the number of BLAS threads (J 12.36
+    # in a process with two, 9.67 on a worker with one) until every process had one (formulations.threads)
+    net = [n for n in enumerate_networks(2) if n.name == "C1 + (R | L1)"]
+    (a,), (b,) = (list(solve_networks(net, OperatingPoint.at(), starts=3, scheduler=s)) for s in (address, "sync"))
+    assert not a.feasible and abs(a.J - b.J) <= 1e-9 * abs(b.J), (a.J, b.J)
 
 
 def test_a_worker_killed_mid_run_loses_nothing(cluster, tmp_path):

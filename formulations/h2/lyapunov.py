@@ -11,6 +11,9 @@ from formulations.errors import NotStable
 from formulations.model.quartercar import OUTPUTS, QuarterCar
 from formulations.model.road import Road
 from formulations.model.vehicle import Vehicle
+from formulations.threads import pin
+
+pin()
 
 _EPS = np.finfo(float).eps
 #: Below Re(lambda) = -TRUSTED_EPS ||A||_1 for every eigenvalue, one solve and one refinement step suffice.
