@@ -8,20 +8,15 @@ Dask worker, which has one thread. :func:`pin` gives every process the worker's 
 """
 from __future__ import annotations
 
-_PINNED = False
-
 
 def pin() -> None:
-    """Limit the BLAS libraries of numpy and scipy, loaded now if they were not, to one thread."""
-    global _PINNED
-    if _PINNED:
-        return
+    """Limit the BLAS libraries of numpy and scipy, loaded now if they were not, to one thread (called
+    once, when :mod:`formulations.h2.lyapunov` is imported)."""
     import numpy  # noqa: F401 -- a limit applies to the libraries already loaded
     import scipy.linalg  # noqa: F401
     from threadpoolctl import threadpool_limits
 
     threadpool_limits(limits=1, user_api="blas")
-    _PINNED = True
 
 
 __all__ = ["pin"]

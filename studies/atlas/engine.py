@@ -199,12 +199,12 @@ def solve_networks(networks, point: OperatingPoint, *, starts: int = DEFAULT_STA
     >>> [r.name for r in solve_networks(enumerate_networks(0), OperatingPoint.at(), starts=1, scheduler="sync")]
     ['R']
     """
-    args = (point, starts, seed, max_iter, explore_route, explorer)
+    calls = [(net, point, starts, seed, max_iter, explore_route, explorer) for net in networks]
     if runner is not None:
-        yield from runner.completed(solve_network, [(net, *args) for net in networks])
+        yield from runner.completed(solve_network, calls)
         return
     with TaskRunner(scheduler) as run:
-        yield from run.completed(solve_network, [(net, *args) for net in networks])
+        yield from run.completed(solve_network, calls)
         if timing is not None:
             timing["cluster_startup_s"] = run.startup_s
 
