@@ -227,6 +227,12 @@ def test_the_smallest_network_of_each_degree_by_hand():
     assert out[2].name == "two-R" and out[2].attains and out[2].gap == pytest.approx(0.00001 / 0.80, rel=1e-6)
     # nothing of at most three reactive elements within 1e-4 of 0.79: the closest such network and its gap
     assert not out[3].attains and out[3].name == "two-R" and out[3].gap == pytest.approx(0.01001 / 0.79, rel=1e-6)
+    # the closest network when several tie within 1e-6 of the least J: the smallest of them, not the one
+    # a rounding put lowest (a 4-element network with one resistor open); a difference of 2e-6 is no tie
+    tie = [net("C1 + (R | L1)", 0.8042540, 1, 1, 1), net("R1 | (C1 + (R2 | L1))", 0.8042537, 2, 1, 1),
+           net("closer", 0.8042520, 2, 1, 1)]
+    assert smallest_networks(tie[:2], {2: 0.80})[0].name == "C1 + (R | L1)"
+    assert smallest_networks(tie, {2: 0.80})[0].name == "closer"
 
 
 def test_a_bound_of_another_operating_point_is_refused(tmp_path, capsys):

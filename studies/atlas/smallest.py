@@ -6,7 +6,9 @@ better. For each degree n >= 1 the *smallest* atlas network that attains it is t
 network of at most n reactive elements whose optimum is within :data:`ATTAIN_RTOL` (relative) of
 the bound, with the fewest elements, then the fewest resistors (then the least J, then the name);
 where none does, the network of at most n reactive elements closest to the bound (least J) and its
-remaining gap are given instead. A network of more reactive elements may pass below the bound of
+remaining gap are given instead; networks whose J is within :data:`TIE_RTOL` of that least J are a tie,
+which the fewest elements, then resistors, break (a larger network whose extra element sits on a
+bound, an open or a short, realises the same optimum and may differ from it only by rounding). A network of more reactive elements may pass below the bound of
 n (its degree is higher): it does not attain that bound, it exceeds it, and is not considered.
 """
 from __future__ import annotations
@@ -20,6 +22,8 @@ from formulations.operating_point import OperatingPoint
 
 #: an atlas optimum "attains" the bound of a degree within this, relative
 ATTAIN_RTOL = 1e-4
+#: two optima are the same within this, relative (the atlas's engine comparison uses the same)
+TIE_RTOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -112,8 +116,10 @@ def smallest_networks(networks, bound_J: dict) -> tuple[Smallest, ...]:
         of_degree = [r for r in feasible if int(r["n_L"]) + int(r["n_C"]) <= n]
         attaining = [r for r in of_degree if r["J"] <= J_bound * (1 + ATTAIN_RTOL)]
         pick = min(attaining, key=lambda r: (*size(r), r["J"], r["name"]), default=None)
-        if pick is None:
-            pick = min(of_degree, key=lambda r: (r["J"], r["name"]), default=None)
+        if pick is None and of_degree:
+            J_least = min(r["J"] for r in of_degree)
+            tied = [r for r in of_degree if r["J"] <= J_least + abs(J_least) * TIE_RTOL]
+            pick = min(tied, key=lambda r: (*size(r), r["J"], r["name"]))
         if pick is None:
             out.append(Smallest(n, J_bound, False, None, None, None, {}, None, None, None, None))
             continue
@@ -123,4 +129,4 @@ def smallest_networks(networks, bound_J: dict) -> tuple[Smallest, ...]:
     return tuple(out)
 
 
-__all__ = ["ATTAIN_RTOL", "Smallest", "bound_by_degree", "smallest_networks"]
+__all__ = ["ATTAIN_RTOL", "TIE_RTOL", "Smallest", "bound_by_degree", "smallest_networks"]
