@@ -310,6 +310,7 @@ def section_smallest(s: Study) -> dict:
         J = bound_by_degree(bound, OperatingPoint.from_dict(atlas["operating_point"]))
         png = plot_elements(atlas, s.out / ("atlas" if box == "paper" else f"atlas_{box}") / "atlas_smallest.png", J)
         out[box] = {"bound_by_degree": J, "settings": atlas["settings"], "files": {"png": str(png)},
+                    "speed_m_s": atlas["operating_point"]["speed_m_s"],
                     "smallest": [x.to_dict() for x in smallest_networks(atlas["networks"], J)]}
     return _relative(out, s.out)
 

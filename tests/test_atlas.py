@@ -267,7 +267,15 @@ def test_the_smallest_section_states_each_degree():
              "J": 0.804258, "gap": 0.00025}]
     text = smallest_section({"wide": {"settings": {"max_resistors": 2, "max_reactive": 4}, "smallest": rows,
                                       "files": {"png": "atlas_wide/atlas_smallest.png"}}})
-    assert "| 1 | 0.819438 | yes | R + C1 | 2 | 0.819439 | +0.0001% |" in text
+    assert "| 1 | 0.819438 | yes | R + C1 | 2 | 0.819439 | +0.0001% | - |" in text
+    # beside each degree the synthesis section's circuit of the bound optimum at the same speed only
+    circuits = {"runs": [{"speed_m_s": 10.0, "rows": [{"n": 2, "reproduces": True,
+                                                       "best": {"n_elements": 5, "n_resistors": 1, "method": "x"}}]},
+                         {"speed_m_s": 20.0, "rows": [{"n": 2, "reproduces": True,
+                                                       "best": {"n_elements": 9, "n_resistors": 3,
+                                                                "method": "Bott-Duffin"}}]}]}
+    beside = smallest_section({"wide": {"settings": {}, "smallest": rows, "speed_m_s": 20.0}}, circuits)
+    assert "| +0.0250% | 9 (3 R), Bott-Duffin |" in beside and "| +0.0001% | - |" in beside
     assert "C1 + (R \\| L1)" in text and "stays above it by 0.025% (n = 2)" in text
     assert "Degrees attained: 1;" in text and "atlas_smallest.png" in text
     assert smallest_section(None) == ""

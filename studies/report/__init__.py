@@ -43,7 +43,7 @@ def render(results: dict, full: bool) -> str:
         ("analyses", analyses_section(results.get("analyses"))),
         ("atlas", atlas_section(results.get("atlas"))),
         ("bound", bound_section(results.get("bound"))),
-        ("smallest", smallest_section(results.get("smallest"))),
+        ("smallest", smallest_section(results.get("smallest"), results.get("synthesis"))),
         ("synthesis", synthesis_section(results.get("synthesis"))),
         ("limit", limit_section(results.get("limit"))),
         ("motor", motor_section(results.get("motor"))),

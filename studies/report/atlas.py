@@ -81,14 +81,29 @@ def atlas_section(section: dict | None) -> str:
     return "\n".join(lines)
 
 
-def smallest_section(section: dict | None) -> str:
-    """Markdown of the smallest network of each bound degree, per box (``{box: {"smallest": [..], ..}}``)."""
+def _circuits(synthesis: dict | None, speed_m_s) -> dict:
+    """{degree: row} of the synthesis section's run at ``speed_m_s`` (:func:`studies.synthesis.bound_circuits`)."""
+    run = next((r for r in (synthesis or {}).get("runs", []) if r.get("speed_m_s") == speed_m_s), None)
+    return {r["n"]: r for r in (run or {}).get("rows", [])}
+
+
+def _circuit_cell(row: dict | None) -> str:
+    if row is None:
+        return "-"
+    b = row["best"]
+    return f"{b['n_elements']} ({b['n_resistors']} R), {b['method']}" + ("" if row["reproduces"] else ", J differs")
+
+
+def smallest_section(section: dict | None, synthesis: dict | None = None) -> str:
+    """Markdown of the smallest network of each bound degree, per box (``{box: {"smallest": [..], ..}}``), beside
+    the synthesis section's circuit of the same bound optimum where ``synthesis`` holds the run at its speed."""
     if not section:
         return ""
     lines = ["# The smallest network of each bound degree", "",
              "For each McMillan degree n, the atlas network of at most n reactive elements with the fewest "
              "elements (then the fewest resistors) whose optimum is within 1e-4 (relative) of the passive bound "
-             "of degree n; where none is, the closest such network and its remaining gap.", ""]
+             "of degree n; where none is, the closest such network and its remaining gap. Beside it, the "
+             "elements (resistors) of the circuit the synthesis section found for the bound's optimum itself.", ""]
     for box in BOXES:
         part = section.get(box)
         if not part:
@@ -96,12 +111,15 @@ def smallest_section(section: dict | None) -> str:
         st = part.get("settings", {})
         lines += [f"## {box.capitalize()} box ({st.get('max_resistors', 1)} resistor(s) at most, up to "
                   f"{st.get('max_reactive')} reactive elements)", "",
-                  "| n | bound J | attained | network | elements | J | gap |", "|---|---|---|---|---|---|---|"]
+                  "| n | bound J | attained | network | elements | J | gap | the bound optimum's circuit |",
+                  "|---|---|---|---|---|---|---|---|"]
+        circuits = _circuits(synthesis, part.get("speed_m_s"))
         for x in part["smallest"]:
             gap = "-" if x["gap"] is None else f"{100 * x['gap']:+.4f}%"
             lines.append(f"| {x['degree']} | {x['bound_J']:.6f} | {'yes' if x['attains'] else 'no'} | "
                          f"{_cell(x['name'] or '-')} | {x['n_elements'] or '-'} | "
-                         f"{'-' if x['J'] is None else format(x['J'], '.6f')} | {gap} |")
+                         f"{'-' if x['J'] is None else format(x['J'], '.6f')} | {gap} | "
+                         f"{_circuit_cell(circuits.get(x['degree']))} |")
         attained = [str(x["degree"]) for x in part["smallest"] if x["attains"]]
         missed = [x for x in part["smallest"] if not x["attains"] and x["name"]]
         gaps = ", ".join(f"{100 * x['gap']:.3f}% (n = {x['degree']})" for x in missed)
