@@ -37,6 +37,11 @@ INTERRUPT_CLOSE_S = 3
 LOCAL_TCP_TIMEOUT = "3600s"
 
 
+#: scheduler addresses of the local clusters this process started: a client that connects to one by
+#: address (a section given the study's shared cluster) takes their timeout too, a remote one does not
+_LOCAL_ADDRESSES: set[str] = set()
+
+
 def _local_timeouts():
     import dask
 
@@ -49,8 +54,13 @@ def start_local_cluster(n_workers: int = LOCAL_WORKERS):
     from distributed import LocalCluster  # heavy: only a distributed run needs it
 
     with _local_timeouts():     # the worker processes take the setting with them
-        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                            dashboard_address=None, silence_logs=logging.ERROR)
+        # no dashboard, and the scheduler's HTTP server (which runs without one) on a free port of the
+        # loopback: its default 8787 is taken by a second cluster, which then warns of a clash
+        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                               dashboard_address="127.0.0.1:0", scheduler_kwargs={"dashboard": False},
+                               silence_logs=logging.ERROR)
+    _LOCAL_ADDRESSES.add(cluster.scheduler_address)
+    return cluster
 
 
 def local_client(cluster):
@@ -66,10 +76,14 @@ class SchedulerUnreachable(InputError):
 
 
 def _connect_client(address, timeout_s: float):
-    """A ``distributed.Client`` of ``address``, or :class:`SchedulerUnreachable` after ``timeout_s``."""
+    """A ``distributed.Client`` of ``address``, or :class:`SchedulerUnreachable` after ``timeout_s``; with
+    :data:`LOCAL_TCP_TIMEOUT` where ``address`` is a local cluster of :func:`start_local_cluster`."""
     from distributed import Client  # heavy: only a distributed run needs it
 
     try:
+        if address in _LOCAL_ADDRESSES:
+            with _local_timeouts():
+                return Client(address, timeout=timeout_s)
         return Client(address, timeout=timeout_s)
     except (OSError, TimeoutError) as exc:
         cause = str(exc.__cause__ or exc)

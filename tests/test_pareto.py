@@ -181,9 +181,11 @@ def test_nsga2_peer_feasible_nondominated():
 @pytest.mark.dask
 def test_protection_on_dask_local_cluster():
     """The protection solves pickle to Dask workers and come back."""
-    from studies.cluster import LOCAL_TCP_TIMEOUT
+    from studies.cluster import _LOCAL_ADDRESSES, LOCAL_TCP_TIMEOUT
 
     with P.dask_client(None, n_workers=1) as client:
+        # its address is known as local: a client connecting by address takes the long timeout too
+        assert client.scheduler.address in _LOCAL_ADDRESSES
         # the local cluster's long TCP timeout reached the worker process (a starved loop must not cut it)
         assert set(client.run(lambda: __import__("dask").config.get("distributed.comm.timeouts.tcp")).values()) \
             == {LOCAL_TCP_TIMEOUT}
