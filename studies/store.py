@@ -14,6 +14,7 @@ would hide finished work; moving the file away (or another ``--out``) is the use
 from __future__ import annotations
 
 import json
+import lzma
 from pathlib import Path
 
 from .files import FileProblem
@@ -45,7 +46,12 @@ class JsonlStore:
 
     def _read(self) -> str:
         try:
+            if self.path.suffix == ".xz":       # an archive (read only): see studies.atlas.store
+                with lzma.open(self.path, "rt", encoding="utf-8") as fh:
+                    return fh.read()
             return self.path.read_text(encoding="utf-8")
+        except (lzma.LZMAError, EOFError) as exc:
+            raise FileProblem(f"checkpoint archive {self.path} is not a whole xz file ({exc})") from None
         except OSError as exc:
             raise FileProblem(f"cannot read checkpoint {self.path}: {exc.strerror or type(exc).__name__}") from None
         except UnicodeDecodeError:

@@ -139,6 +139,27 @@ def test_cli_json_and_list(tmp_path, capsys):
     assert all({"name", "netlist", "n_L", "n_C", "series_parallel", "irreducible"} <= set(d) for d in listed)
 
 
+def test_a_run_archived_and_resumed_elsewhere_solves_nothing_again(tmp_path, capsys):
+    base = ["atlas", "--max-reactive", "1", "--starts", "1", "--scheduler", "sync", "--no-progress", "--json"]
+    assert main([*base, "--out", str(tmp_path / "a"), "--archive", str(tmp_path / "ship")]) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert sorted(p.name for p in (tmp_path / "ship").iterdir()) == ["atlas.jsonl.xz", "atlas_exact.jsonl.xz"]
+    assert main([*base, "--out", str(tmp_path / "b"), "--resume-from", str(tmp_path / "ship")]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert (first["n_solved"], again["n_solved"], again["n_resumed"]) == (len(K1_NAMES), 0, len(K1_NAMES))
+    assert [(d["name"], d["J"]) for d in again["networks"]] == [(d["name"], d["J"]) for d in first["networks"]]
+    # a folder with no archive: one line naming it, exit 2, nothing solved
+    assert main([*base, "--out", str(tmp_path / "c"), "--resume-from", str(tmp_path / "a")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and str(tmp_path / "a") in err and "no atlas archive" in err
+    assert not (tmp_path / "c" / "atlas.jsonl").exists()
+    (tmp_path / "torn").mkdir()
+    (tmp_path / "torn" / "atlas.jsonl.xz").write_bytes((tmp_path / "ship" / "atlas.jsonl.xz").read_bytes()[:40])
+    assert main([*base, "--out", str(tmp_path / "d"), "--resume-from", str(tmp_path / "torn")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "atlas.jsonl.xz" in err and "xz" in err
+
+
 def test_wide_box_is_recorded(tmp_path):
     wide = OperatingPoint.at(box="wide")
     net = next(n for n in enumerate_networks(1) if n.name == "R | C1")

@@ -27,7 +27,7 @@ from .record import result_key
 from .result import AtlasResult
 from .smallest import bound_by_degree
 from .solve import DEFAULT_SEED, DEFAULT_STARTS, EXPLORE_ROUTE, EXPLORER, EXPLORERS, MAX_ITER, solve_network
-from .store import AtlasStore
+from .store import AtlasStore, import_archive
 
 DEFAULT_OUT = "results/atlas"
 CORNERS = "kind-wise (all inductors, all capacitors and the resistor each on one bound)"
@@ -37,7 +37,8 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
               scheduler: str | None = None, out_dir=DEFAULT_OUT, progress: bool = True, seed: int = DEFAULT_SEED,
               max_iter: int = MAX_ITER, write: bool = True, explore_route: str = EXPLORE_ROUTE, *,
               max_resistors: int = 1, max_elements: int | None = None, explorer: str = EXPLORER,
-              bound=None, sample: int | None = None, irreducible_only: bool = False) -> AtlasResult:
+              bound=None, sample: int | None = None, irreducible_only: bool = False,
+              resume_from=None) -> AtlasResult:
     """Optimise, verify, reduce and rank every network of 1..``max_resistors`` resistors, up to
     ``max_reactive`` reactive elements and up to ``max_elements`` elements.
 
@@ -79,6 +80,9 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     irreducible_only : bool, default False
         Only the irreducible networks (no two same-kind elements in one series or parallel group):
         a reducible network realises the family of the smaller one it reduces to.
+    resume_from : str or pathlib.Path, optional
+        A folder of archived checkpoints (:func:`studies.atlas.store.export_archive`, e.g. a shipped
+        run): their records are added to ``out_dir``'s checkpoints first, so only what they lack is solved.
 
     Returns
     -------
@@ -112,6 +116,8 @@ def run_atlas(max_reactive: int = 4, starts: int = DEFAULT_STARTS, point: Operat
     if explorer not in EXPLORERS:
         raise InputError(f"explorer must be one of {', '.join(EXPLORERS)}, got {explorer!r}")
     out = Path(out_dir)
+    if resume_from is not None:
+        import_archive(resume_from, out)
     store = AtlasStore(out / "atlas.jsonl")
     key = {net.name: result_key(net.name, point, starts, seed, max_iter, explore_route, explorer) for net in networks}
     todo = [net for net in networks if key[net.name] not in store]

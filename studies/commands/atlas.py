@@ -7,6 +7,7 @@ from formulations.atlas import enumerate_networks
 from formulations.atlas.enumerate import MAX_ELEMENTS, MAX_REACTIVE, MAX_RESISTORS
 from formulations.errors import InputError
 from studies.atlas import bench, engine, solve
+from studies.atlas.store import export_archive
 from studies.options import (ITER_MAX, SEED_MAX, STARTS_MAX, add_operating_point_args, add_scheduler_arg, emit,
                              int_range, operating_point_from, output_dir, write_json)
 
@@ -63,6 +64,11 @@ def register(sub):
     p.add_argument("--bound", metavar="FILE", default=None,
                    help="bound.json of `hmdv bound` at the same operating point: report the smallest network of "
                         "each bound degree")
+    p.add_argument("--resume-from", metavar="DIR", default=None,
+                   help="a folder of archived checkpoints (atlas.jsonl.xz, atlas_exact.jsonl.xz; a shipped run or "
+                        "--archive's): their records join OUT's checkpoints first, and only what they lack is solved")
+    p.add_argument("--archive", type=output_dir, metavar="DIR", default=None,
+                   help="after the run, archive OUT's checkpoints into DIR (xz), to ship the run or resume it elsewhere")
     add_operating_point_args(p, box=True)
     add_scheduler_arg(p)
     p.add_argument("--out", type=output_dir, default=engine.DEFAULT_OUT, metavar="DIR",
@@ -113,7 +119,8 @@ def run(args):
                               seed=args.seed, max_iter=args.max_iter, explore_route=args.explore_route,
                               max_resistors=args.max_resistors, max_elements=args.max_elements,
                               explorer=args.explorer, bound=args.bound, sample=args.sample,
-                              irreducible_only=args.irreducible)
+                              irreducible_only=args.irreducible, resume_from=args.resume_from)
+    archived = export_archive(args.out, args.archive) if args.archive else None
     c = result.counts()
     ranked = [r for r in result.ranked() if r.feasible]
     best = ranked[0] if ranked else None
@@ -132,6 +139,8 @@ def run(args):
                      + (f"{x.name}, {x.n_elements} elements, J = {x.J:.6f}" if x.attains else
                         f"not attained; closest {x.name}, gap {100 * x.gap:.3f} %" if x.name else "no feasible network"))
     lines.append(f"written to {args.out}/")
+    if archived is not None:
+        lines.append(f"archived to {args.archive}/: " + ", ".join(f"{k}.xz ({v} records)" for k, v in archived.items()))
     emit(args, result, "\n".join(lines))
     return 0
 
