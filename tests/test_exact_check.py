@@ -1,4 +1,6 @@
 """The exact check of atlas optima: where the numpy path is off, the record takes the truth."""
+import dataclasses
+
 import pytest
 
 from formulations.atlas import AtlasNetwork
@@ -7,7 +9,7 @@ from formulations.problems import table2 as t2
 from studies.atlas.exact_check import EXACT_RTOL, apply, check
 from studies.atlas.record import NetworkResult
 
-#: an Atlas II optimum in the wide box: R2 C2 ~ 6e-16 s; the numpy path's BA is 24 % low there
+#: an Atlas II optimum in the wide box: R2 C2 ~ 6e-16 s, where the numpy path loses digits
 NETLIST = "a-c:R1 a-c:C1 c-b:R2 c-b:C2"
 VALUES = {"R1": 0.00038389214437015775, "C1": 1.3995334004845774, "R2": 8.580861845270282e-12,
           "C2": 6.692027620739536e-05}
@@ -15,9 +17,14 @@ VALUES = {"R1": 0.00038389214437015775, "C1": 1.3995334004845774, "R2": 8.580861
 BA_EXACT = 1.6118485446930482
 
 
-def _record(values, point):
+def _record(values, point, BA=None):
+    """The atlas record at ``values``; ``BA`` in place of the numpy path's, as a numeric path that got it wrong
+    would have it (how wrong numpy is there depends on its and scipy's release: 24 % low in numpy 2.3, 2.6 %
+    in numpy 2.4.6 with scipy 1.17.1)."""
     problem = t2.table2_problem(NETLIST, point)
     rms = problem.rms([__import__("math").log10(values[n]) for n in problem.names])
+    if BA is not None:
+        rms = dataclasses.replace(rms, BA=BA)
     J, g = problem.objective_and_constraints(rms)
     net = AtlasNetwork("(R1 | C1) + (R2 | C2)", NETLIST, 0, 2, True, True, None, n_R=2)
     return NetworkResult(net, point, 16, 2, 0, 100, bool(max(g) <= 0), float(J), 0.0, dict(values), rms, {}, True,
@@ -26,8 +33,8 @@ def _record(values, point):
 
 def test_a_record_the_numpy_path_got_wrong_takes_the_exact_rms_and_is_infeasible():
     point = OperatingPoint.at(box="wide")
-    rec = _record(VALUES, point)
-    assert rec.feasible and rec.rms.BA < 0.8 * BA_EXACT        # what the numpy path says: a feasible design
+    rec = _record(VALUES, point, BA=0.76 * BA_EXACT)
+    assert rec.feasible and rec.rms.BA < 0.8 * BA_EXACT        # what the numeric path says: a feasible design
     out = apply(rec, check(rec))
     assert out.exact_rel_error > 0.2 and out.numeric_rms["BA"] == pytest.approx(rec.rms.BA)
     assert out.rms.BA == pytest.approx(BA_EXACT, rel=1e-12)

@@ -2,8 +2,8 @@
 the check of every atlas optimum.
 
 The closed loop is written straight from Eq. (5)-(7) in the Laplace domain, with the
-network admittance Y(s) from sympy nodal analysis (symbolic in the element values, once per
-network) and every parameter an exact rational (GMP's ``mpq``, or :class:`fractions.Fraction`). For a strictly
+network admittance Y(s) from nodal analysis over polynomials in s at the element values (Bareiss
+elimination, exact) and every parameter an exact rational (GMP's ``mpq``, or :class:`fractions.Fraction`). For a strictly
 proper G = n/d with d Hurwitz, H2^2 = x_{m-1}/d_m where x solves
 n(s) n(-s) = d(s) x(-s) + d(-s) x(s) (deg x < m = deg d), solved exactly.
 
@@ -16,7 +16,6 @@ than sympy's ``solve`` and expression trees: the same numbers, a hundred times f
 from __future__ import annotations
 
 from fractions import Fraction
-from functools import lru_cache
 
 import mpmath
 import sympy as sp
@@ -167,32 +166,45 @@ def h2_squared(num, den):
     return x[m - 1] / den[m]
 
 
-@lru_cache(maxsize=None)
-def _symbolic(netlist):
-    """The netlist's admittance as ``(num, den)`` monomial tables {(power of s, powers of the values): coeff}."""
-    num, den, s, syms = netlist.symbolic_admittance()
-    names = list(syms)
-    gens = [s] + [syms[k] for k in names]
+def _det(m):
+    """Determinant of a square matrix of polynomials, by Bareiss's fraction-free elimination (each division
+    exact). No pivoting: the leading principal minors of a nodal matrix are positive for real s > 0."""
+    m = [list(row) for row in m]
+    n, prev = len(m), [Q(1)]
+    for k in range(n - 1):
+        for i in range(k + 1, n):
+            for j in range(k + 1, n):
+                m[i][j] = _quo(_sub(_mul(m[i][j], m[k][k]), _mul(m[i][k], m[k][j])), prev)
+        prev = m[k][k]
+    return m[-1][-1]
 
-    def table(expr):
-        return [(m[0], m[1:], Q(int(c.p), int(c.q))) for m, c in sp.Poly(expr, *gens).terms()]
-    return names, table(num), table(den)
+
+#: s times an element's admittance, as a polynomial in s (lowest power first), from its exact value
+_S_TIMES_ADMITTANCE = {"R": lambda x: [Q(0), 1 / x], "L": lambda x: [1 / x], "C": lambda x: [Q(0), Q(0), x]}
 
 
 def _substituted(netlist, values):
-    names, num, den = _symbolic(netlist)
-    v = [rational(values[k]) for k in names]
+    """The netlist's admittance ``(num, den)`` at ``values``, coprime polynomials with exact coefficients.
 
-    def poly(table):
-        out = {}
-        for ps, powers, c in table:
-            term = c
-            for x, e in zip(v, powers):
-                if e:
-                    term *= x ** e
-            out[ps] = out.get(ps, 0) + term
-        return _trim(out.get(i, Q(0)) for i in range(max(out) + 1))
-    return poly(num), poly(den)
+    Nodal analysis over the polynomials in s (terminal b the reference): with M = s Y_nodal over the nodes
+    ``a, internal..``, Y = det M / (s det M_ii), M_ii the matrix without node a. Written here, not taken
+    from the netlist's own stamping, so the exact path shares no code with the numeric ones.
+    """
+    nodes = ["a", *netlist.internal_nodes]
+    index = {node: i for i, node in enumerate(nodes)}
+    m = [[[] for _ in nodes] for _ in nodes]
+    for e in netlist.elements:
+        y = _S_TIMES_ADMITTANCE[e.kind](rational(values[e.name]))
+        p, q = index.get(e.node_p), index.get(e.node_n)
+        for i, j in ((p, q), (q, p)):
+            if i is not None:
+                m[i][i] = _add(m[i][i], y)
+                if j is not None:
+                    m[i][j] = _sub(m[i][j], y)
+    num = _det(m)
+    den = _mul([Q(0), Q(1)], _det([row[1:] for row in m[1:]]) if len(nodes) > 1 else [Q(1)])
+    g = _gcd(num, den)
+    return _quo(num, g), _quo(den, g)
 
 
 def exact_rms(netlist, values, *, damping=None, vehicle=None, speed=20, q=Fraction(1, 2), with_damping=False,
