@@ -321,3 +321,19 @@ def test_the_study_section_finds_the_smallest_network_from_the_atlas_and_bound_s
     assert row["degree"] == 1 and row["attains"] and row["name"] == "R + C1"
     assert (tmp_path / section["wide"]["files"]["png"]).stat().st_size > 0
     assert "| 1 | 0.819438 | yes | R + C1 | 2 |" in render({"smallest": section}, full=False)
+
+
+def test_the_elements_figure_magnifies_the_band_of_the_bounds(tmp_path):
+    import struct
+
+    from studies.atlas.output import plot_elements
+
+    nets = [{"name": "R + C1", "feasible": True, "J": 0.8194, "n_R": 1, "n_L": 0, "n_C": 1},
+            {"name": "C1 + (R | L1)", "feasible": True, "J": 0.8043, "n_R": 1, "n_L": 1, "n_C": 1}]
+    atlas = {"networks": nets, "z0_star": {"J": 0.896}, "operating_point": {"box": {"name": "wide"}}}
+
+    def height(path):      # the PNG's IHDR: width and height, big-endian, after the 16 bytes of header
+        return struct.unpack(">II", path.read_bytes()[16:24])[1]
+    one = height(plot_elements(atlas, tmp_path / "one.png", {1: 0.8194}))
+    two = height(plot_elements(atlas, tmp_path / "two.png", {1: 0.8194, 2: 0.8041, 3: 0.8014}))
+    assert one == round(4.8 * 130) and two == round(8.2 * 130)

@@ -229,7 +229,8 @@ def plot(result: AtlasResult, path) -> Path:
 def plot_elements(atlas: dict, path, bound: dict | None = None) -> Path:
     """J against the number of elements, one marker and horizontal slot per number of resistors, the
     passive bound of each degree as a line and Z0*, from an ``atlas.json`` dict (infeasible networks are
-    not drawn). ``bound`` is ``{degree: J}``, by default the atlas's own ``bound_by_degree``."""
+    not drawn); with bounds, a second panel magnifies the band of the bounds, where they crowd.
+    ``bound`` is ``{degree: J}``, by default the atlas's own ``bound_by_degree``."""
     import matplotlib  # heavy: only the figure needs it
 
     matplotlib.use("Agg")
@@ -240,33 +241,45 @@ def plot_elements(atlas: dict, path, bound: dict | None = None) -> Path:
     bound = {int(k): float(v) for k, v in (bound or atlas.get("bound_by_degree") or {}).items() if int(k) >= 1}
     z0 = atlas["z0_star"]["J"]
     size = lambda n: int(n.get("n_R", 1)) + int(n["n_L"]) + int(n["n_C"])
-    fig = Figure(figsize=(7.5, 4.8))
-    ax = fig.add_subplot()
-    rng = np.random.default_rng(0)  # horizontal jitter only, within each resistor count's slot
-    by_r = sorted({int(n.get("n_R", 1)) for n in feasible})
-    width = 0.8 / max(len(by_r), 1)
-    for i, k in enumerate(by_r):
-        group = [n for n in feasible if int(n.get("n_R", 1)) == k]
-        x = [size(n) - 0.4 + width * (i + 0.5 + rng.uniform(-0.35, 0.35)) for n in group]
-        ax.scatter(x, [n["J"] for n in group], marker="os^"[i % 3], s=10, alpha=0.5,
-                   label=f"{k} resistor{'s' if k > 1 else ''} ({len(group)})")
     sizes = sorted({size(n) for n in nets})
     right = max(sizes, default=1) + 0.5
-    for n, J in sorted(bound.items()):
-        ax.axhline(J, color="0.35", lw=0.7, ls=":")
-        ax.annotate(f"bound n = {n}", (right, J), xytext=(-2, 1), textcoords="offset points", ha="right",
-                    va="bottom", fontsize=7, color="0.35")
-    ax.axhline(z0, color="C3", ls="--", lw=1, label=f"Z0* J = {z0:.4f}")
-    ax.set_xlim(min(sizes, default=1) - 0.5, right)
-    ax.set_xticks(sizes)
+    by_r = sorted({int(n.get("n_R", 1)) for n in feasible})
+    width = 0.8 / max(len(by_r), 1)
+    zoom = len(bound) > 1 and feasible
+    fig = Figure(figsize=(7.5, 8.2 if zoom else 4.8))
+    axes = fig.subplots(2, 1, height_ratios=(1, 1)) if zoom else [fig.add_subplot()]
+
+    def draw(ax, alternate_labels: bool):
+        rng = np.random.default_rng(0)  # horizontal jitter only, within each resistor count's slot
+        for i, k in enumerate(by_r):
+            group = [n for n in feasible if int(n.get("n_R", 1)) == k]
+            x = [size(n) - 0.4 + width * (i + 0.5 + rng.uniform(-0.35, 0.35)) for n in group]
+            ax.scatter(x, [n["J"] for n in group], marker="os^"[i % 3], s=10, alpha=0.5,
+                       label=f"{k} resistor{'s' if k > 1 else ''} ({len(group)})")
+        for j, (n, J) in enumerate(sorted(bound.items())):
+            ax.axhline(J, color="0.35", lw=0.7, ls=":")
+            left = alternate_labels and j % 2
+            ax.annotate(f"bound n = {n}", (min(sizes, default=1) - 0.5 if left else right, J),
+                        xytext=(2 if left else -2, 1), textcoords="offset points", ha="left" if left else "right",
+                        va="bottom", fontsize=7, color="0.35")
+        ax.set_xlim(min(sizes, default=1) - 0.5, right)
+        ax.set_xticks(sizes)
+        ax.set_ylabel("J = DTL / DTL_pas at the optimum")
+
+    draw(axes[0], False)
+    axes[0].axhline(z0, color="C3", ls="--", lw=1, label=f"Z0* J = {z0:.4f}")
     if feasible:   # from just below the lowest J or bound to just above Z0*: the rest is far away
         low = min([n["J"] for n in feasible] + list(bound.values()))
-        ax.set_ylim(low - 0.15 * (z0 - low), z0 + 0.3 * (z0 - low))
-    ax.set_xlabel("number of elements")
-    ax.set_ylabel("J = DTL / DTL_pas at the optimum")
-    ax.set_title(f"Atlas, box {atlas['operating_point']['box']['name']}: {len(feasible)} feasible networks by "
-                 "size and resistors (J above the frame not drawn)", fontsize=9)
-    ax.legend(fontsize=7, loc="upper right")
+        axes[0].set_ylim(low - 0.15 * (z0 - low), z0 + 0.3 * (z0 - low))
+    axes[0].set_title(f"Atlas, box {atlas['operating_point']['box']['name']}: {len(feasible)} feasible networks by "
+                      "size and resistors (J above the frame not drawn)", fontsize=9)
+    axes[0].legend(fontsize=7, loc="upper right")
+    if zoom:
+        draw(axes[1], True)
+        lo, hi = min(bound.values()), max(bound.values())
+        axes[1].set_ylim(lo - 0.04 * (hi - lo), lo + 0.4 * (hi - lo))
+        axes[1].set_title("the band of the bounds of degree 2 and up, magnified", fontsize=9)
+    axes[-1].set_xlabel("number of elements")
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130)
