@@ -337,3 +337,6 @@ def test_the_elements_figure_magnifies_the_band_of_the_bounds(tmp_path):
     one = height(plot_elements(atlas, tmp_path / "one.png", {1: 0.8194}))
     two = height(plot_elements(atlas, tmp_path / "two.png", {1: 0.8194, 2: 0.8041, 3: 0.8014}))
     assert one == round(4.8 * 130) and two == round(8.2 * 130)
+    # no network in the band of the bounds: nothing to magnify
+    far = {**atlas, "networks": [dict(n, J=0.87) for n in nets]}
+    assert height(plot_elements(far, tmp_path / "far.png", {1: 0.8194, 2: 0.8041, 3: 0.8014})) == round(4.8 * 130)

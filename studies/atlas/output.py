@@ -229,7 +229,8 @@ def plot(result: AtlasResult, path) -> Path:
 def plot_elements(atlas: dict, path, bound: dict | None = None) -> Path:
     """J against the number of elements, one marker and horizontal slot per number of resistors, the
     passive bound of each degree as a line and Z0*, from an ``atlas.json`` dict (infeasible networks are
-    not drawn); with bounds, a second panel magnifies the band of the bounds, where they crowd.
+    not drawn); with bounds, a second panel magnifies the band of the bounds, where they crowd, if any
+    network lies in it.
     ``bound`` is ``{degree: J}``, by default the atlas's own ``bound_by_degree``."""
     import matplotlib  # heavy: only the figure needs it
 
@@ -245,7 +246,10 @@ def plot_elements(atlas: dict, path, bound: dict | None = None) -> Path:
     right = max(sizes, default=1) + 0.5
     by_r = sorted({int(n.get("n_R", 1)) for n in feasible})
     width = 0.8 / max(len(by_r), 1)
-    zoom = len(bound) > 1 and feasible
+    lo, hi = min(bound.values(), default=0.0), max(bound.values(), default=0.0)
+    band = (lo - 0.04 * (hi - lo), lo + 0.4 * (hi - lo))
+    # the magnified band only where some network lies in it (the paper box's networks stay far above)
+    zoom = len(bound) > 1 and any(band[0] <= n["J"] <= band[1] for n in feasible)
     fig = Figure(figsize=(7.5, 8.2 if zoom else 4.8))
     axes = fig.subplots(2, 1, height_ratios=(1, 1)) if zoom else [fig.add_subplot()]
 
@@ -276,8 +280,7 @@ def plot_elements(atlas: dict, path, bound: dict | None = None) -> Path:
     axes[0].legend(fontsize=7, loc="upper right")
     if zoom:
         draw(axes[1], True)
-        lo, hi = min(bound.values()), max(bound.values())
-        axes[1].set_ylim(lo - 0.04 * (hi - lo), lo + 0.4 * (hi - lo))
+        axes[1].set_ylim(*band)
         axes[1].set_title("the band of the bounds of degree 2 and up, magnified", fontsize=9)
     axes[-1].set_xlabel("number of elements")
     fig.tight_layout()
