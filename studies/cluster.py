@@ -17,6 +17,7 @@ mid-task the scheduler runs the task again elsewhere; its future still completes
 """
 from __future__ import annotations
 
+import contextlib
 import logging
 import re
 import time
@@ -81,10 +82,8 @@ def _connect_client(address, timeout_s: float):
     from distributed import Client  # heavy: only a distributed run needs it
 
     try:
-        if address in _LOCAL_ADDRESSES:
-            with _local_timeouts():
-                return Client(address, timeout=timeout_s)
-        return Client(address, timeout=timeout_s)
+        with _local_timeouts() if address in _LOCAL_ADDRESSES else contextlib.nullcontext():
+            return Client(address, timeout=timeout_s)
     except (OSError, TimeoutError) as exc:
         cause = str(exc.__cause__ or exc)
         # distributed's message repeats the address; its cause says why ("Connection refused")

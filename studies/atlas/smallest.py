@@ -8,8 +8,9 @@ the bound, with the fewest elements, then the fewest resistors (then the least J
 where none does, the network of at most n reactive elements closest to the bound (least J) and its
 remaining gap are given instead; networks whose J is within :data:`TIE_RTOL` of that least J are a tie,
 which the fewest elements, then resistors, break (a larger network whose extra element sits on a
-bound, an open or a short, realises the same optimum and may differ from it only by rounding). A network of more reactive elements may pass below the bound of
-n (its degree is higher): it does not attain that bound, it exceeds it, and is not considered.
+bound, an open or a short, realises the same optimum and may differ from it only by rounding). A
+network of more reactive elements may pass below the bound of n (its degree is higher): it does not
+attain that bound, it exceeds it, and is not considered.
 """
 from __future__ import annotations
 

@@ -12,6 +12,7 @@ from ..store import JsonlStore, copy_records
 from .exact_check import ExactStore
 from .record import NetworkResult
 
+
 class AtlasStore(JsonlStore):
     """The results keyed by :meth:`NetworkResult.key` (name, operating point, starts, seed, iteration
     limit, route)."""
