@@ -20,6 +20,7 @@ from formulations.passivity.rational import Admittance
 from formulations.synthesis import NotRealisable, synthesise, synthesise_all, target
 from formulations.synthesis.bott_duffin import split
 from formulations.synthesis.immittance import working_precision
+from formulations.synthesis.match import match
 from formulations.synthesis.preamble import axis_poles_removed
 from formulations.synthesis.check import MAX_DEGREE
 from formulations.synthesis.verify import VERIFY_RTOL, nodal_relative_error
@@ -166,10 +167,26 @@ EVERY = [n for n in enumerate_networks(4) if n.irreducible and n.n_L + n.n_C >= 
 @pytest.mark.slow
 @pytest.mark.parametrize("index", range(len(EVERY)), ids=[n.name for n in EVERY])
 def test_round_trip_every_atlas_network(index):
-    """Every irreducible network, its own structure offered first (216 of the 223 are realised so; the fit
-    misses 7, e.g. ``C1 + (L1 | (C2 + (R | C3)))``, at every seed tried, and the whole atlas of the degree
-    then gives another network of the same size). The default candidates alone: :data:`SAMPLE`."""
+    """Every irreducible network, its own structure offered first (with the matcher's second round it misses 3
+    of the 179 whose function keeps the degree, e.g. ``R + ((L1 + C1) | (L2 + C2))``; one round missed 11,
+    and the whole atlas of the degree then gives another network of the same size). The default candidates
+    alone: :data:`SAMPLE`."""
     _round_trip(EVERY[index], np.random.default_rng(2026 + index), networks=[EVERY[index]])
+
+
+@pytest.mark.parametrize("name", ["C1 + (L1 | C2 | (R + C3))", "(L1 + C1) | (L2 + (R | C2))"])
+def test_the_second_round_finds_what_the_first_missed(name):
+    """Functions of these networks at the values of :func:`test_round_trip_every_atlas_network` that one round of
+    the matcher (16 starts, 160 iterations) misses and the second (:data:`~formulations.synthesis.match.RETRY`)
+    realises by the network itself."""
+    index = next(i for i, n in enumerate(EVERY) if n.name == name)
+    rng = np.random.default_rng(2026 + index)
+    netlist = Netlist.parse(EVERY[index].netlist)
+    y = Admittance.from_netlist(netlist, {k: float(np.exp(rng.uniform(-2, 2))) for k in netlist.names})
+    f = target(y.num.all_coeffs(), y.den.all_coeffs()).scaled()
+    assert match(f, [EVERY[index].netlist], retry=None) == []
+    found = match(f, [EVERY[index].netlist])
+    assert len(found) == 1 and found[0].max_rel_error < 1e-10
 
 
 def test_round_trip_at_the_paper_box_extremes():

@@ -50,8 +50,10 @@ def atlas_candidates(degree: int) -> tuple[Candidate, ...]:
 
 #: (resistors, inductors, capacitors) of the multi-resistor networks tried for a biquadratic
 BIQUADRATIC_COUNTS = ((3, 1, 1), (3, 2, 0), (3, 0, 2), (2, 2, 1), (2, 1, 2), (2, 3, 0), (2, 0, 3))
-#: the matcher's effort on them (starts, iterations): there are many, and a match converges fast
-BIQUADRATIC_EFFORT = (8, 80)
+#: the matcher's effort on them (starts, iterations, second round): there are many, a match converges fast,
+#: and a second round over all of them (64 starts, 400 iterations) took the bound optima's synthesis from
+#: 2.9 s to 13 s for no match
+BIQUADRATIC_EFFORT = (8, 80, None)
 
 
 @lru_cache(maxsize=1)

@@ -51,6 +51,10 @@ POLISH = 6
 LOG_LIMIT = 30.0
 #: half-width, in natural-log units, of the box the starts are drawn from (values e^-3 .. e^3)
 START_SPREAD = 3.0
+#: (starts, iterations) of the second round, for when no candidate matched at the first: 16 starts and 160
+#: iterations missed 11 of 179 atlas networks' own functions (seed 0), this found 9 of them at about twice
+#: the matcher's time where nothing matches (the bound optima of degree 2..4)
+RETRY = (64, 400)
 
 
 @dataclass(frozen=True)
@@ -113,7 +117,8 @@ def _target_values(f, omega) -> list:
     return [f.at(1j * mpmath.mpf(float(w))) for w in omega]
 
 
-def match(f, networks, seed: int = 0, starts: int = STARTS, iterations: int = MAX_ITERATIONS) -> list[Match]:
+def match(f, networks, seed: int = 0, starts: int = STARTS, iterations: int = MAX_ITERATIONS,
+          retry: tuple[int, int] | None = RETRY) -> list[Match]:
     """Every candidate of ``networks`` that realises the scaled admittance ``f`` (an :class:`Immittance`).
 
     Parameters
@@ -127,6 +132,9 @@ def match(f, networks, seed: int = 0, starts: int = STARTS, iterations: int = MA
     starts, iterations : int
         Starts drawn at once (each drawn again when stuck, every :data:`RESTART_EVERY` iterations) and
         Levenberg-Marquardt iterations per candidate.
+    retry : (int, int) or None
+        ``(starts, iterations)`` of a second round over the candidates, run only if none matched in the first
+        (a fit can miss a network's own function); None for one round.
     """
     networks = list(networks)
     if not networks:
@@ -136,7 +144,7 @@ def match(f, networks, seed: int = 0, starts: int = STARTS, iterations: int = MA
     yt = _target_values(f, omega)
     want = end_behaviour(lambda s: np.array([complex(f.at(complex(x))) for x in s]))
     rng = np.random.default_rng(seed)
-    out = []
+    fitted, out = [], []
     for cand in networks:
         text = cand if isinstance(cand, str) else cand.netlist
         name = None if isinstance(cand, str) else getattr(cand, "name", None)
@@ -145,10 +153,16 @@ def match(f, networks, seed: int = 0, starts: int = STARTS, iterations: int = MA
         values = np.exp(rng.uniform(-1, 1, len(net.names)))
         if end_behaviour(lambda s: probe.evaluate(values, s)) != want:
             continue
-        m = _fit(net, omega, yt, rng, starts, iterations, scales)
-        if m is not None:
-            out.append(Match(name, text, m[0], m[1]))
+        fitted.append((name, text, net))
+        out += _matches(name, text, _fit(net, omega, yt, rng, starts, iterations, scales))
+    if not out and retry:
+        for name, text, net in fitted:
+            out += _matches(name, text, _fit(net, omega, yt, rng, *retry, scales))
     return out
+
+
+def _matches(name, text, fit) -> list:
+    return [] if fit is None else [Match(name, text, fit[0], fit[1])]
 
 
 class NodalModel:
@@ -355,4 +369,4 @@ def _polished(net: Netlist, model: "NodalModel", x, omega, exact_yt):
     return best if best is not None and best[1] < MATCH_RTOL else None
 
 
-__all__ = ["MATCH_RTOL", "Match", "NodalModel", "STARTS", "end_behaviour", "fit_frequencies", "match"]
+__all__ = ["MATCH_RTOL", "Match", "NodalModel", "RETRY", "STARTS", "end_behaviour", "fit_frequencies", "match"]

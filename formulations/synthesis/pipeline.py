@@ -89,7 +89,7 @@ def synthesise_all(num, den, kind: str = "admittance", *, networks=None, motor_c
     non_regular = any(steps for *_, steps in found)
     groups = [(networks, "network", {})] if networks is not None else \
         [(atlas_candidates(t.degree), "atlas", {})] + \
-        ([(biquadratic_candidates(), "biquadratic", dict(zip(("starts", "iterations"), BIQUADRATIC_EFFORT)))]
+        ([(biquadratic_candidates(), "biquadratic", dict(zip(("starts", "iterations", "retry"), BIQUADRATIC_EFFORT)))]
          if t.degree == 2 and non_regular else [])
     for cands, method, effort in groups:
         for m in match(f, cands, seed=seed, **effort):
