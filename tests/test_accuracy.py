@@ -105,3 +105,16 @@ def test_two_conserved_charges_through_tiny_capacitors():
     values = dict(C1=0.7557632415317644, R=0.09371803917098744, C2=1.0005290473032547e-09,
                   C3=1.0009597928517475e-09, C4=0.7961939641940131)
     assert check(net, values) <= 1e-6
+
+
+@pytest.mark.parametrize("r2_ohm, rtol", [(1e-9, 1e-8), (1e-10, 1e-6), (8.6e-12, 1e-3)])
+def test_a_tiny_resistor_beside_a_capacitor(r2_ohm, rtol):
+    """(R1 | C1) + (R2 | C2), R2 C2 down to 6e-16 s (Atlas II's multi-resistor optima): the outputs hold
+    ~1/R2 times a difference of states. With the Gramian stored in the original coordinates the RMS was
+    1.7e-5 off at R2 = 1e-9 ohm, 3e-4 at 1e-10 and 24 % at 8.6e-12 (the wide box); in Schur coordinates it
+    is 1e-9, 4e-7 and 1e-4 off."""
+    net = resolve("a-c:R1 a-c:C1 c-b:R2 c-b:C2")
+    values = {"R1": 3.8e-4, "C1": 0.8, "R2": r2_ohm, "C2": 6.7e-5}
+    exact = exact_rms(net, values, q=0.5)
+    ours = evaluate(QuarterCar(net), values, ROAD).to_dict()
+    assert max(abs(ours[k] / exact[k] - 1) for k in ours) <= rtol

@@ -23,6 +23,9 @@ TRUSTED_EPS = 1e4 * _EPS
 #: equation is numerically singular does not settle and is reported as not stable.
 SETTLE_RTOL = 1e-7
 REFINE_STEPS = 4
+#: outside the trusted band the variances are taken in Schur coordinates too where diag(|C| |P| |C|^T) exceeds
+#: diag(C P C^T) by this factor (the relative error of a P stored in double is then above ~1e-12)
+CANCELLATION = 1e4
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,14 +107,16 @@ class LyapunovSolver:
         self.T, self.U = linalg.schur(A, output="real")
         self._trsyl = linalg.get_lapack_funcs("trsyl", (self.T,))
 
-    def _solve(self, Q, trana, tranb):
-        F = self.U.T.dot((-Q).dot(self.U))
+    def solve_schur(self, Qs, trana="N", tranb="T"):
+        """Y with T Y + Y T^T + Qs = 0 (or the adjoint's): in Schur coordinates, X = U Y U^T for Qs = U^T Q U."""
         # ?TRSYL perturbs when lambda_i + lambda_j ~ 0 (info 1); the settling test of the callers judges that
-        y, scale, info = self._trsyl(self.T, self.T, F, trana=trana, tranb=tranb)
+        y, scale, info = self._trsyl(self.T, self.T, -Qs, trana=trana, tranb=tranb)
         if info < 0:
             raise ValueError(f"?TRSYL: illegal value in argument {-info}")
-        y *= scale
-        return self.U.dot(y).dot(self.U.T)
+        return y * scale
+
+    def _solve(self, Q, trana, tranb):
+        return self.U.dot(self.solve_schur(self.U.T.dot(Q.dot(self.U)), trana, tranb)).dot(self.U.T)
 
     def solve(self, Q: np.ndarray) -> np.ndarray:
         """X with A X + X A^T + Q = 0."""
@@ -167,6 +172,40 @@ def refine(solve, residual, measure, trusted: bool, X: np.ndarray):
     return X, value, change
 
 
+def _cancels(C, P, var) -> bool:
+    """True where c P c^T cancels more than :data:`CANCELLATION` against its terms (digits a stored P lost)."""
+    Pa, Ca = np.abs(P), np.abs(C)
+    return bool(np.any(np.einsum("ij,jk,ik->i", Ca, Pa, Ca) > CANCELLATION * np.abs(var)))
+
+
+def _schur_refined(solver: LyapunovSolver, Al, Ql, C, trusted: bool):
+    """(P, diag(C P C^T)) with the Gramian kept and refined in Schur coordinates, P = U Y U^T.
+
+    Where a tiny resistor beside a capacitor puts entries ~1/R into C, c P c^T cancels ~1/R^2 against the
+    difference of nearly equal entries of P, which a P stored in double cannot hold (5e-5 off at R = 1e-9
+    ohm, 24 % at 8.6e-12 ohm); in Schur coordinates that difference is an entry of Y of its own, and the
+    variances are (C U) Y (C U)^T. Refinement takes the original equation's residual in extended precision
+    (U^T A U in extended precision is not enough where a mode is lightly damped: its rounding of ||A|| moves
+    that mode's damping). Outside the trusted band :func:`solve_h2` first refines in the original
+    coordinates, whose settling test decides whether the RMS is resolved at all (in Schur coordinates a
+    lightly damped loop beside a stiff mode settles on a value 5e-6 off), and comes here only where
+    :func:`_cancels`.
+    """
+    Ul = solver.U.astype(np.longdouble)
+    CU = C.astype(np.longdouble) @ Ul
+
+    def residual(Y):
+        Pl = Ul @ Y.astype(np.longdouble) @ Ul.T
+        return Ul.T @ (Al @ Pl + Pl @ Al.T + Ql) @ Ul
+
+    def variances(Y):
+        return np.einsum("ij,jk,ik->i", CU, Y.astype(np.longdouble), CU).astype(float)
+
+    U = solver.U
+    Y, var, _ = refine(solver.solve_schur, residual, variances, trusted, solver.solve_schur(U.T @ Ql.astype(float) @ U))
+    return U @ Y @ U.T, var
+
+
 def solve_h2(A, B, C) -> Solution:
     """The refined Gramian and the unit-intensity output variances diag(C P C^T) of a stable loop.
 
@@ -174,6 +213,8 @@ def solve_h2(A, B, C) -> Solution:
     extended precision: once where every eigenvalue lies well inside the left half-plane for
     the matrix scale, up to REFINE_STEPS times otherwise, and then the variances must settle
     (relative change <= SETTLE_RTOL); an undamped or numerically undamped loop does not settle.
+    The variances are taken in Schur coordinates (:func:`_schur_refined`) in the trusted band and
+    wherever c P c^T would cancel (:func:`_cancels`).
     """
     if not np.all(np.isfinite(A)):
         raise NotStable("the state matrix is not finite")
@@ -185,16 +226,18 @@ def solve_h2(A, B, C) -> Solution:
     solver = LyapunovSolver(A)
     trusted = bool(abscissa < -TRUSTED_EPS * scale)
     Al, Ql = A.astype(np.longdouble), Q.astype(np.longdouble)
+    if not trusted:
+        def residual(P):
+            Pl = P.astype(np.longdouble)
+            return Al @ Pl + Pl @ Al.T + Ql
 
-    def residual(P):
-        Pl = P.astype(np.longdouble)
-        return Al @ Pl + Pl @ Al.T + Ql
-
-    P, var, change = refine(solver.solve, residual, lambda P: np.einsum("ij,jk,ik->i", C, P, C),
-                            trusted, solver.solve(Q))
-    if not trusted and not change <= SETTLE_RTOL:
-        raise NotStable("the loop is undamped or so lightly damped that its RMS cannot be "
-                        "resolved in double precision: treated as not stable")
+        P, var, change = refine(solver.solve, residual, lambda P: np.einsum("ij,jk,ik->i", C, P, C), trusted,
+                                solver.solve(Q))
+        if not change <= SETTLE_RTOL:
+            raise NotStable("the loop is undamped or so lightly damped that its RMS cannot be "
+                            "resolved in double precision: treated as not stable")
+    if trusted or _cancels(C, P, var):
+        P, var = _schur_refined(solver, Al, Ql, C, trusted)
     if np.any(~np.isfinite(var)) or np.any(var <= 0):
         raise NotStable("the Lyapunov solution is not positive: the loop is not stable")
     return Solution(A, B, C, P, var, solver, trusted)
