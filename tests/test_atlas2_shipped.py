@@ -38,15 +38,15 @@ def test_every_record_is_of_the_set_at_the_default_point_and_budget(shipped):
         assert r.key() == (r.name, point.key(), DEFAULT_STARTS, DEFAULT_SEED, MAX_ITER, EXPLORE_ROUTE, EXPLORER)
 
 
-def test_the_irreducible_set_is_complete_and_checked_exactly(shipped):
+def test_the_whole_set_is_solved_and_checked_exactly(shipped):
     box, results, exact = shipped
     have = {r.name for r in results}
-    missing = [n for n, net in SET.items() if net.irreducible and n not in have]
-    assert not missing, f"{len(missing)} irreducible networks missing in the {box} box, e.g. {missing[:3]}"
-    unchecked = [r.name for r in results if r.network.irreducible and r.key() not in exact]
+    missing = [n for n in SET if n not in have]
+    assert not missing, f"{len(missing)} networks missing in the {box} box, e.g. {missing[:3]}"
+    unchecked = [r.name for r in results if r.key() not in exact]
     assert not unchecked, unchecked[:3]
     by_size = Counter(r.network.n_elements for r in results)
-    assert by_size[6] >= 2906 and all(by_size[k] == n for k, n in {1: 1, 2: 6, 3: 36, 4: 222, 5: 1478}.items())
+    assert by_size == {1: 1, 2: 6, 3: 36, 4: 222, 5: 1478, 6: 10576}
 
 
 def test_no_network_beats_the_bound_of_its_degree(shipped):
