@@ -51,9 +51,9 @@ POLISH = 6
 LOG_LIMIT = 30.0
 #: half-width, in natural-log units, of the box the starts are drawn from (values e^-3 .. e^3)
 START_SPREAD = 3.0
-#: (starts, iterations) of the second round, for when no candidate matched at the first: 16 starts and 160
-#: iterations missed 11 of 179 atlas networks' own functions (seed 0), this found 9 of them at about twice
-#: the matcher's time where nothing matches (the bound optima of degree 2..4)
+#: (starts, iterations) of the second round, for when no candidate matched at the first: one round missed 11 of
+#: 179 atlas networks' own functions (seed 0), two rounds miss 3; where nothing matches (the bound optima of
+#: degree 2..4) it takes about twice the matcher's time
 RETRY = (64, 400)
 
 
