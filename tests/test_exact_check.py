@@ -19,8 +19,8 @@ BA_EXACT = 1.6118485446930482
 
 def _record(values, point, BA=None):
     """The atlas record at ``values``; ``BA`` in place of the numpy path's, as a numeric path that got it wrong
-    would have it (how wrong numpy is there depends on its and scipy's release: 24 % low in numpy 2.3, 2.6 %
-    in numpy 2.4.6 with scipy 1.17.1)."""
+    would have it (how wrong the numpy path is there has changed with numpy's and scipy's releases, 24 % low
+    in numpy 2.3 and 2.6 % in numpy 2.4.6 with scipy 1.17.1, and with its own Schur coordinates, 1e-4)."""
     problem = t2.table2_problem(NETLIST, point)
     rms = problem.rms([__import__("math").log10(values[n]) for n in problem.names])
     if BA is not None:

@@ -178,7 +178,7 @@ def _cancels(C, P, var) -> bool:
     return bool(np.any(np.einsum("ij,jk,ik->i", Ca, Pa, Ca) > CANCELLATION * np.abs(var)))
 
 
-def _schur_refined(solver: LyapunovSolver, Al, Ql, C, trusted: bool):
+def _schur_refined(solver: LyapunovSolver, A, Q, C, trusted: bool):
     """(P, diag(C P C^T)) with the Gramian kept and refined in Schur coordinates, P = U Y U^T.
 
     Where a tiny resistor beside a capacitor puts entries ~1/R into C, c P c^T cancels ~1/R^2 against the
@@ -191,7 +191,8 @@ def _schur_refined(solver: LyapunovSolver, Al, Ql, C, trusted: bool):
     lightly damped loop beside a stiff mode settles on a value 5e-6 off), and comes here only where
     :func:`_cancels`.
     """
-    Ul = solver.U.astype(np.longdouble)
+    U = solver.U
+    Al, Ql, Ul = A.astype(np.longdouble), Q.astype(np.longdouble), U.astype(np.longdouble)
     CU = C.astype(np.longdouble) @ Ul
 
     def residual(Y):
@@ -201,8 +202,7 @@ def _schur_refined(solver: LyapunovSolver, Al, Ql, C, trusted: bool):
     def variances(Y):
         return np.einsum("ij,jk,ik->i", CU, Y.astype(np.longdouble), CU).astype(float)
 
-    U = solver.U
-    Y, var, _ = refine(solver.solve_schur, residual, variances, trusted, solver.solve_schur(U.T @ Ql.astype(float) @ U))
+    Y, var, _ = refine(solver.solve_schur, residual, variances, trusted, solver.solve_schur(U.T @ Q @ U))
     return U @ Y @ U.T, var
 
 
@@ -225,8 +225,9 @@ def solve_h2(A, B, C) -> Solution:
     Q = B @ B.T
     solver = LyapunovSolver(A)
     trusted = bool(abscissa < -TRUSTED_EPS * scale)
-    Al, Ql = A.astype(np.longdouble), Q.astype(np.longdouble)
     if not trusted:
+        Al, Ql = A.astype(np.longdouble), Q.astype(np.longdouble)
+
         def residual(P):
             Pl = P.astype(np.longdouble)
             return Al @ Pl + Pl @ Al.T + Ql
@@ -237,7 +238,7 @@ def solve_h2(A, B, C) -> Solution:
             raise NotStable("the loop is undamped or so lightly damped that its RMS cannot be "
                             "resolved in double precision: treated as not stable")
     if trusted or _cancels(C, P, var):
-        P, var = _schur_refined(solver, Al, Ql, C, trusted)
+        P, var = _schur_refined(solver, A, Q, C, trusted)
     if np.any(~np.isfinite(var)) or np.any(var <= 0):
         raise NotStable("the Lyapunov solution is not positive: the loop is not stable")
     return Solution(A, B, C, P, var, solver, trusted)
