@@ -55,6 +55,16 @@ def test_a_warm_start_reproduces_the_sub_networks_optimum():
     assert res.n_warm == 1 and res.feasible and res.J <= small.J * (1 + 1e-6)
 
 
+def test_a_warm_start_tipped_outside_by_a_near_short_is_repaired_not_lost():
+    # R | C1's optimum (the shipped Atlas II values) sits on an active constraint; R2 = 1e-9 ohm beside C2
+    # tips it outside by about 1e-8, and IPOPT's polish from there leaves the basin (0.896 without the repair)
+    big = next(n for n in enumerate_networks(5, 3, 4) if n.name == "R1 | (C1 + (R2 | C2))")
+    warm = {"R | C1": {"R": 0.0007973739077369014, "C1": 0.8}}
+    res = atlas_solve.solve_network(big, POINT, starts=0, explorer="nested", warm=warm, check_passivity=False)
+    assert res.feasible and res.best_start.endswith("+repair")
+    assert res.J <= 0.8788474875970824 * (1 + 1e-6)     # R | C1's shipped optimum
+
+
 def test_the_drop_rule_keeps_a_start_that_still_descends_and_drops_one_that_stalls():
     best = [1.0]
     stalled, descending = atlas_solve._dropper(best, 100), atlas_solve._dropper(best, 100)

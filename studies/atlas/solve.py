@@ -25,7 +25,9 @@ Each start is one local solve in this process (the task is the unit of work on D
   line search once f no longer falls in double precision) is finished, not rescued by IPOPT; the SLSQP
   end points are re-evaluated by numpy only where they could be the best (:func:`_settled`); the
   positive-real verdict comes after the solves, for the records the tables use
-  (:mod:`studies.atlas.passivity_check`). :data:`NESTED_STARTS` Sobol starts (docs/atlas2.rst measures
+  (:mod:`studies.atlas.passivity_check`). Where the polish of a seat a hair outside does not end feasible
+  at the seat's level, SLSQP on the accurate route repairs the seat (:data:`REPAIR_OPTIONS`), and where
+  that too ends outside, the best feasible end point is polished as well. :data:`NESTED_STARTS` Sobol starts (docs/atlas2.rst measures
   the choices).
 
 Every end point is re-evaluated by the numpy path (``problem.evaluate``), which alone decides J
@@ -117,6 +119,11 @@ EARLY_DROP = False
 #: an SLSQP start that stopped on a failed line search or the iteration limit at a point stationary to
 #: this (:func:`solvers.kkt.stationarity`) ended at a local optimum: it is finished, not rescued
 KKT_FINISHED = 1e-4
+#: where the polish of a near-feasible seat ends outside, SLSQP on the accurate route from the seat, this
+#: far inside the constraints: a sub-network's optimum on an active constraint, warm-started with a
+#: near-short beside a capacitor (outside the trusted band), is tipped outside by the short's residue,
+#: and there the graph's numbers are not the network's and IPOPT's barrier path leaves the basin
+REPAIR_OPTIONS = dict(route="problem", g_margin=1e-7, ftol=1e-12, reevaluate=True)
 #: the nested explorer continues at most this many starts that ran out of iterations near the best
 CONTINUED = 4
 NO_DAMPING_PATH = ("every a-b path through the resistor passes a capacitor: no damping path at body "
@@ -210,6 +217,11 @@ def _stationary(r) -> bool:
     return r.solver == "slsqp" and (r.info or {}).get("kkt", math.inf) <= KKT_FINISHED
 
 
+def _short_of(end, seat) -> bool:
+    """Whether a polish ``end`` (None: it failed) did not reach a feasible point at the ``seat``'s level."""
+    return end is None or not end.feasible or end.f > seat.f + REACHED_RTOL * abs(seat.f)
+
+
 def _rank(r, near: float = 0.0) -> tuple:
     """Best first: feasible (or within ``near`` of it) by J, then by least (finite) violation, then
     undefined points."""
@@ -284,7 +296,7 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
 
     def attempt(solver, prob, label, x, **extra):
         try:
-            results.append(get_solver(solver)(prob, x0=x, budget=max_iter, seed=seed, **options[solver], **extra))
+            results.append(get_solver(solver)(prob, x0=x, budget=max_iter, seed=seed, **{**options[solver], **extra}))
             labels.append(label)
             if results[-1].feasible:
                 best_J[0] = min(best_J[0], results[-1].f)
@@ -326,15 +338,16 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
     if not results:
         raise RuntimeError(f"{network.name}: the evaluator failed at every start: {errors}")
     polished = explore is not problem or explorer != "ipopt"
-    seed_start = _settled(problem, results, lambda i: _rank(results[i], NEAR_FEASIBLE))
-    if polished:
-        label, x = f"{labels[seed_start]}+polish", results[seed_start].x
+
+    def polish(i):
+        """IPOPT from end point ``i`` on the accurate route (on the graph where it starts and ends in the band)."""
+        label, x = f"{labels[i]}+polish", results[i].x
+        n_before = len(results)
         accurate_route = True
         if robust is None and explorer != "ipopt" and explore is not problem and _trusted(table2, table2.values(x)):
             # in the trusted band the accurate route's numbers are the graph's own: polishing on the
             # graph saves building the accurate route, and a KKT point inside the band is one of both;
             # one that left the band is dropped (its evaluations stay counted) for the accurate polish
-            n_before = len(results)
             attempt("ipopt", explore, label, x)
             accurate_route = len(results) == n_before or not _trusted(table2, table2.values(results[-1].x))
             if accurate_route and len(results) > n_before:
@@ -342,6 +355,24 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
                 labels.pop()
         if accurate_route:
             attempt("ipopt", problem, label, x)
+        return results[-1] if len(results) > n_before else None
+
+    if polished:
+        seed_start = _settled(problem, results, lambda i: _rank(results[i], NEAR_FEASIBLE))
+        seat = results[seed_start]
+        end = polish(seed_start)
+        if nested and not seat.feasible and _short_of(end, seat):
+            # the seat is a hair outside and its polish did not end feasible at its level
+            n_before = len(results)
+            attempt("slsqp", problem, f"{labels[seed_start]}+repair", seat.x, **REPAIR_OPTIONS)
+            end = results[-1] if len(results) > n_before else end
+        if nested and (end is None or not end.feasible):
+            # the near-feasible seat went to a point the numpy path finds outside and its polish stayed
+            # outside: the best feasible end point, often another basin, is polished too
+            i_feasible = _settled(problem, results, lambda i: _rank(results[i]))
+            if results[i_feasible].feasible and i_feasible != seed_start \
+                    and not labels[i_feasible].endswith("+polish"):
+                polish(i_feasible)
     # the polish wins a tie
     i_best = _settled(problem, results, lambda i: (_rank(results[i]), not labels[i].endswith("+polish")))
     outside = sum(not _trusted(table2, table2.values(r.x)) for r in results if _is_settled(r))
