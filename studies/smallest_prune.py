@@ -19,6 +19,19 @@ A target N/D (coprime, McMillan degree n) is then out of reach of a network, for
 * ``"inner"``: the span equals n but the powers present are not the target's: with span n no common factor
   can cancel (Y would fall below degree n), so the numerator and denominator are the target's up to one constant
   factor and have exactly the target's nonzero coefficients.
+
+With more reactive elements than the target's degree (K > n: ``--reactive`` of :mod:`.smallest_search`) a network
+realises the target only if a common factor P of its numerator and denominator cancels at the values: the target
+being coprime, N = s^lo P c t_num and D = s^lo P c t_den (lo the lowest power in N and D together, c a constant).
+Each rule stays sound there:
+
+* ``"one kind"``: an RC or RL function's poles and zeros are real; those left after a cancellation are among them;
+* ``"degree"``: N / s^lo and D / s^lo have degree at most the span, and a cancellation only lowers it;
+* ``"ends"``: the lowest and highest coefficients of N and D are sums of positive terms, nonzero at every value,
+  so the orders of Y at s = 0 and infinity are the graph's whatever cancels (they are Y's, not its form's);
+* ``"inner"``: with span n, N / s^lo and D / s^lo have degree at most n and their quotient degree n, so P is a
+  constant: nothing cancels, whatever K. Span n below K needs a loop of capacitors or a cut of inductors, and
+  occurs (four seven-element networks of six reactive elements against the degree-2 optimum).
 """
 from __future__ import annotations
 

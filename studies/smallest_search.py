@@ -1,7 +1,8 @@
 """The search beyond Atlas II for the smallest circuit of a bound optimum: the networks of 7 and 8 elements.
 
-``python -m studies.smallest_search BOUND_JSON --degree N [--sizes 7,8] [--count] [--json] --out DIR`` takes
-every transformerless network of ``--sizes`` elements with exactly N reactive elements (and the rest resistors)
+``python -m studies.smallest_search BOUND_JSON --degree N [--reactive K] [--sizes 7,8] [--count] [--json] --out DIR``
+takes every transformerless network of ``--sizes`` elements with exactly K reactive elements (default K = N; the
+rest resistors)
 whose elements all carry current: the canonical trees of series, parallel and Wheatstone-bridge nodes
 (:mod:`formulations.atlas.enumerate` raised to eight elements; their numbers from
 :mod:`formulations.atlas.count`) and the networks no tree holds (:mod:`.smallest_graphs`: the wheel W4, W4 with
@@ -10,16 +11,19 @@ realise the target at any values):
 
 * ``reducible``: two elements of one kind in series or in parallel are one element of that kind, so the network's
   functions are those of a network of one element fewer, with one resistor fewer (a smaller size of the same
-  search: ``--sizes N+1,..,8`` closes it) or one reactive element fewer (degree below N: none);
+  search: ``--sizes K+1,..,8`` closes it) or one reactive element fewer (at K = N degree below N: none; at K > N
+  the search of K - 1 at the smaller size);
 * the graph rules of :mod:`.smallest_prune` (``one kind``, ``degree``, ``ends``, ``inner``: the target's poles
   and zeros off the real axis, its degree, its order at s = 0 and infinity and its nonzero coefficients against
   the powers of s the network's spanning trees give);
 
 and fits every network left with the synthesis matcher's fit (:class:`Fitter`: that of
 :func:`formulations.synthesis.match.match`, the effort of the five-element set and a second round of :data:`RETRY`)
-to the scaled optimum. One JSON line per fitted network
-goes to ``DIR/search_n<N>_<size>.jsonl`` (a run that is stopped resumes there); progress on stderr. ``--count`` counts and
-prunes without fitting.
+to the scaled optimum. With K > N a match needs a common factor of the network's numerator and denominator to
+cancel at the fitted values; the rules stay sound there (:mod:`.smallest_prune`) and the fit, on Y(jw) alone,
+sees no difference. One JSON line per fitted network goes to ``DIR/search_n<N>_<size>.jsonl``
+(``search_n<N>_k<K>_<size>.jsonl`` for K > N; a run that is stopped resumes there); progress on stderr. ``--count``
+counts and prunes without fitting.
 """
 from __future__ import annotations
 
@@ -88,6 +92,14 @@ class Fitter:
     The matcher's numerical screen of the orders at s = 0 and infinity (Y at 1e-6j .. 1e6j) is left out: the graph
     rules decide them exactly, and the screen reads a zero near 0 as one at 0 (the degree-5 optimum's at
     6e-7 rad/s).
+
+    The fit compares Y(jw) only, so a network of K > n reactive elements whose function cancels to the target's at
+    its values is a zero of the residual like any other. Its acceptance stays a match of the whole function: a
+    degree-K function equal to the degree-n target at the fit's frequencies (15 for the degree-2 optimum) makes
+    N t_den - D t_num, of degree at most K + n, vanish there and at their conjugates, hence everywhere while
+    K + n < 2 x 15. Only a pole and a zero too close for the tolerance
+    (:data:`formulations.synthesis.match.MATCH_RTOL`) could pass without cancelling: a match at K > n is to be
+    checked exactly.
     """
 
     def __init__(self, f):
@@ -120,18 +132,20 @@ def _single_kind_irreducible(n_reactive: int, size: int) -> int:
                for c in _splits(n_reactive, size, mixed=False) if 0 in c[1:])
 
 
-def plan(structure: dict, degree: int, sizes=SIZES) -> tuple[dict, list]:
-    """``(counts by size, [(name, netlist)] to fit)``: the pruning of :func:`search_set` by :data:`RULES`.
+def plan(structure: dict, degree: int, sizes=SIZES, reactive: int | None = None) -> tuple[dict, list]:
+    """``(counts by size, [(name, netlist)] to fit)``: the pruning of :func:`search_set` of ``reactive`` reactive
+    elements (default ``degree``) by :data:`RULES`.
 
     With a target off the real axis the single-kind networks are counted (``one kind``) but not listed."""
+    k = degree if reactive is None else reactive
     counts, todo = {}, []
     for size in sizes:
-        c = enumerated(degree, size)
+        c = enumerated(k, size)
         row = {"networks": c["networks"], "reducible": c["networks"] - c["irreducible"]}
         rules: Counter = Counter()
         if structure["complex"]:
-            rules["one kind"] = _single_kind_irreducible(degree, size)
-        for nm, text in search_set(degree, (size,), mixed=structure["complex"]):
+            rules["one kind"] = _single_kind_irreducible(k, size)
+        for nm, text in search_set(k, (size,), mixed=structure["complex"]):
             why = verdict(text, structure)
             rules[why] += 1
             if why is None:
@@ -166,21 +180,30 @@ def _fit_all(t, f, todo: list, log: Path, count_only: bool, progress: bool, labe
     return [r for r in rows if r["name"] in wanted]
 
 
+def log_name(degree: int, reactive: int, size) -> str:
+    """The per-network log of one size (K = N keeps the name of the runs before ``--reactive``)."""
+    return f"search_n{degree}_{size}.jsonl" if reactive == degree else f"search_n{degree}_k{reactive}_{size}.jsonl"
+
+
 def run(bound_path: str, degree: int, out_dir: str, sizes=SIZES, count_only: bool = False,
-        progress: bool = True) -> dict:
-    """Count, prune and (unless ``count_only``) fit; the summary of everything fitted so far in ``out_dir``."""
+        progress: bool = True, reactive: int | None = None) -> dict:
+    """Count, prune and (unless ``count_only``) fit the networks of ``reactive`` reactive elements (default
+    ``degree``, at least ``degree``); the summary of everything fitted so far in ``out_dir``."""
+    k = degree if reactive is None else reactive
+    if k < degree:
+        raise ValueError(f"--reactive {k} is below the degree {degree}: such a network has a function of lower degree")
     t0 = time.process_time()
     t, f, structure = _structure(bound_path, degree)
-    counts, todo = plan(structure, degree, sizes)
+    counts, todo = plan(structure, degree, sizes, k)
     prune_cpu = time.process_time() - t0
     rows: list = []
     for size, row in counts.items():
         mine = _fit_all(t, f, [c for c in todo if len(c[1].split()) == int(size)],
-                        Path(out_dir) / f"search_n{degree}_{size}.jsonl", count_only, progress, f"n={degree}, {size}")
+                        Path(out_dir) / log_name(degree, k, size), count_only, progress, f"n={degree}, k={k}, {size}")
         rows += mine
         row.update({"fitted": len(mine), "matched": sum(r["matched"] for r in mine),
                     "complete": len(mine) == row["to fit"], "fit_cpu_s": round(sum(r.get("cpu_s", 0) for r in mine), 1)})
-    return {"degree": degree, "bound": bound_path, "target": {"num": sorted(structure["num"]),
+    return {"degree": degree, "reactive": k, "bound": bound_path, "target": {"num": sorted(structure["num"]),
             "den": sorted(structure["den"]), "complex": structure["complex"]},
             "by_size": counts, "matched": [r for r in rows if r["matched"]],
             "prune_cpu_s": round(prune_cpu, 1), "cpu_s_this_run": round(time.process_time() - t0, 1)}
@@ -189,7 +212,8 @@ def run(bound_path: str, degree: int, out_dir: str, sizes=SIZES, count_only: boo
 def table(result: dict) -> str:
     """The summary as a plain-text table, one line per size."""
     cols = ["networks", "reducible", *RULES, "to fit", "fitted", "matched"]
-    lines = [f"degree {result['degree']}: " + " | ".join(["size", *cols, "complete"])]
+    k = result.get("reactive", result["degree"])
+    lines = [f"degree {result['degree']}, {k} reactive: " + " | ".join(["size", *cols, "complete"])]
     for size, row in result["by_size"].items():
         lines.append(" | ".join([size, *(str(row.get(c, "-")) for c in cols), str(row.get("complete", "-"))]))
     for m in result["matched"]:
@@ -211,13 +235,19 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("bound", help="a bound.json of `hmdv bound --out DIR`")
     p.add_argument("--degree", type=int, default=2, help="the optimum's degree (default 2)")
+    p.add_argument("--reactive", type=int, default=None, metavar="K",
+                   help="reactive elements per network, at least the degree (default: the degree)")
     p.add_argument("--sizes", type=_sizes, default=SIZES, help="element counts, comma-separated (default 7,8)")
     p.add_argument("--out", default="results/smallest_search", help="directory of the per-network log")
     p.add_argument("--count", action="store_true", help="count and prune only, fit nothing")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     a = p.parse_args(argv)
+    if a.reactive is not None and a.reactive < a.degree:
+        print(f"smallest_search: --reactive {a.reactive} is below --degree {a.degree} (a network of fewer reactive "
+              "elements has a function of lower degree)", file=sys.stderr)
+        return 2
     try:
-        result = run(a.bound, a.degree, a.out, a.sizes, a.count)
+        result = run(a.bound, a.degree, a.out, a.sizes, a.count, reactive=a.reactive)
     except (OSError, ValueError, KeyError, StopIteration) as exc:
         print(f"smallest_search: {a.bound}: {type(exc).__name__}: {str(exc) or 'no optimum of that degree'}", file=sys.stderr)
         return 2
@@ -225,7 +255,7 @@ def main(argv=None) -> int:
     return 0
 
 
-__all__ = ["EFFORT", "RETRY", "SIZES", "enumerated", "plan", "run", "search_set", "wheel_networks"]
+__all__ = ["EFFORT", "RETRY", "SIZES", "enumerated", "log_name", "plan", "run", "search_set", "wheel_networks"]
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -218,3 +218,56 @@ def test_count_prints_every_network_accounted_for(capsys):
     # the irreducible ones with an L and a C are the 284 of the first degree-2 search; none fitted with --count
     assert row["networks"] - row["reducible"] - row["one kind"] == 284 and row["fitted"] == 0
     assert row["networks"] == row["reducible"] + row["one kind"] + row["degree"] + row["ends"] + row["inner"] + row["to fit"]
+
+
+#: seven elements, three reactive: (R1 + C1) | (R2 + ((R3 + L1) | (R4 + L2))); with R3 / L1 = R4 / L2 the two RL
+#: branches share their pole, which cancels, and Y has degree 2 (zeros off the real axis)
+CANCELLING = "a-c:R1 c-b:C1 a-d:R2 d-e:R3 e-b:L1 d-f:R4 f-b:L2"
+
+
+def test_the_search_of_three_reactive_elements_finds_a_cancelling_network_of_degree_2():
+    from formulations.atlas import canonical_name
+    from formulations.atlas.enumerate import _all
+    from formulations.atlas.names import name, netlist_text
+    from formulations.atlas.tree import irreducible
+    from studies.smallest_prune import verdict
+    from studies.smallest_search import _splits
+
+    vals = {"R1": sp.Rational(1, 2), "C1": sp.Rational(1, 3), "R2": sp.Rational(1, 2), "R3": 1, "L1": 2, "R4": 3, "L2": 6}
+    num, den = exact_y(CANCELLING, vals)
+    assert max(num.degree(), den.degree()) == 2 and den.eval(0) != 0          # three reactive elements, degree 2
+    generic = exact_y(CANCELLING, {**vals, "L2": 5})
+    assert max(generic[0].degree(), generic[1].degree()) == 3                  # the cancellation is the values'
+    target = _target(num.as_expr(), den.as_expr())
+    assert target["complex"]
+    assert (4, 2, 1) in _splits(3, 7)               # the trees of search_set(3, (7,)) with four R, two L and a C
+    listed = {name(t): netlist_text(t) for t in _all((4, 2, 1)) if irreducible(t)}
+    text = listed[canonical_name(CANCELLING)]                                   # the K = 3 set holds it
+    assert verdict(text, target) is None                                        # no rule prunes it
+    t, fit = _fitter(num.as_expr(), den.as_expr())
+    found = fit(text)
+    assert found is not None and found[1] < 1e-10
+    got = {k: float(t.to_si(k[0], v)) for k, v in found[0].items()}
+    # the values need not cancel the pole: the fit may reach the function in the limit where one RL branch opens (a
+    # smaller network's), with the pole and zero left far outside the band; either way the function is the target's
+    for w in (1e-3, 0.3, 3.0, 1e2):
+        want = complex((num.as_expr() / den.as_expr()).subs(S, sp.I * w))
+        assert complex(Netlist.parse(text).admittance(got, 1j * w)[0]) == pytest.approx(want, rel=1e-8)
+
+
+def test_plan_takes_the_reactive_count_apart_from_the_degree():
+    from studies.smallest_search import enumerated, log_name, plan
+
+    target = _target(S**2 + S + 1, S**2 + 2 * S + 3)
+    counts, todo = plan(target, 2, (5,), reactive=3)
+    assert counts["5"]["networks"] == enumerated(3, 5)["networks"] != enumerated(2, 5)["networks"]
+    assert todo and all(sum(e.kind != "R" for e in Netlist.parse(t).elements) == 3 for _, t in todo)
+    assert log_name(2, 2, 7) == "search_n2_7.jsonl" and log_name(2, 3, 7) == "search_n2_k3_7.jsonl"
+
+
+def test_the_cli_refuses_fewer_reactive_elements_than_the_degree(capsys):
+    from studies.smallest_search import main
+
+    assert main(["docs/data/atlas2/bound.json", "--degree", "3", "--reactive", "2", "--count"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "--reactive 2" in err
