@@ -98,8 +98,9 @@ class Fitter:
     degree-K function equal to the degree-n target at the fit's frequencies (15 for the degree-2 optimum) makes
     N t_den - D t_num, of degree at most K + n, vanish there and at their conjugates, hence everywhere while
     K + n < 2 x 15. Only a pole and a zero too close for the tolerance
-    (:data:`formulations.synthesis.match.MATCH_RTOL`) could pass without cancelling: a match at K > n is to be
-    checked exactly.
+    (:data:`formulations.synthesis.match.MATCH_RTOL`) could pass without cancelling, as where the fit reaches the
+    function as the limit of a smaller network, one element driven open or short (the test's cancelling network:
+    one RL branch opened): a match at K > n is to be checked exactly.
     """
 
     def __init__(self, f):
