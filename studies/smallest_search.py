@@ -1,6 +1,7 @@
 """The search beyond Atlas II for the smallest circuit of a bound optimum: the networks of 7 and 8 elements.
 
-``python -m studies.smallest_search BOUND_JSON --degree N [--reactive K] [--sizes 7,8] [--count] [--json] --out DIR``
+``python -m studies.smallest_search BOUND_JSON --degree N [--reactive K] [--seeds S] [--sizes 7,8] [--count] [--json]
+--out DIR``
 takes every transformerless network of ``--sizes`` elements with exactly K reactive elements (default K = N; the
 rest resistors)
 whose elements all carry current: the canonical trees of series, parallel and Wheatstone-bridge nodes
@@ -22,8 +23,9 @@ and fits every network left with the synthesis matcher's fit (:class:`Fitter`: t
 to the scaled optimum. With K > N a match needs a common factor of the network's numerator and denominator to
 cancel at the fitted values; the rules stay sound there (:mod:`.smallest_prune`) and the fit, on Y(jw) alone,
 sees no difference. One JSON line per fitted network goes to ``DIR/search_n<N>_<size>.jsonl``
-(``search_n<N>_k<K>_<size>.jsonl`` for K > N; a run that is stopped resumes there); progress on stderr. ``--count``
-counts and prunes without fitting.
+(``search_n<N>_k<K>_<size>.jsonl`` for K > N, ``.._s<S>.jsonl`` with ``--seeds S``: the fit's seeds 0 .. S - 1 until
+one matches, seed 0 skipped where the one-seed log has it unmatched; a run that is stopped resumes there); progress on
+stderr. ``--count`` counts and prunes without fitting.
 """
 from __future__ import annotations
 
@@ -158,19 +160,34 @@ def plan(structure: dict, degree: int, sizes=SIZES, reactive: int | None = None)
     return counts, todo
 
 
-def _fit_all(t, f, todo: list, log: Path, count_only: bool, progress: bool, label: str) -> list[dict]:
-    """Fit the networks of ``todo`` not yet in ``log`` (unless ``count_only``); the log's rows of ``todo``."""
+def _names(log: Path, matched: bool | None = None) -> set:
+    """The networks in ``log`` (those with ``matched`` as given, unless None)."""
+    rows = [json.loads(x) for x in log.read_text().splitlines()] if log.exists() else []
+    return {r["name"] for r in rows if matched is None or r["matched"] == matched}
+
+
+def _fit_all(t, f, todo: list, log: Path, count_only: bool, progress: bool, label: str, seeds: int = 1,
+             first: Path | None = None) -> list[dict]:
+    """Fit the networks of ``todo`` not yet in ``log`` (unless ``count_only``), with seeds 0 .. ``seeds`` - 1 until
+    one matches (seed 0 skipped where the seed-0 log ``first`` has the network unmatched); the log's rows of
+    ``todo``."""
     if not count_only and todo:
         log.parent.mkdir(parents=True, exist_ok=True)
-        done = {json.loads(x)["name"] for x in log.read_text().splitlines()} if log.exists() else set()
+        done = _names(log)
+        missed = _names(first, matched=False) if first is not None else set()
         left = [c for c in todo if c[0] not in done]
         fit = Fitter(f)
         with log.open("a") as fh:
             for nm, text in tqdm(left, desc=f"search {label}", unit="network", disable=not progress,
                                  total=len(todo), initial=len(todo) - len(left)):
                 c0 = time.process_time()
-                found = fit(text)
+                found = None
+                for seed in range(1 if nm in missed else 0, seeds):
+                    found = fit(text, seed)
+                    if found is not None:
+                        break
                 row = {"name": nm, "netlist": text, "n_elements": len(text.split()), "matched": found is not None,
+                       "seeds": seeds if found is None else seed + 1,
                        "values": None if found is None else {k: float(t.to_si(k[0], v)) for k, v in found[0].items()},
                        "max_rel_error": None if found is None else float(found[1]),
                        "cpu_s": round(time.process_time() - c0, 3)}
@@ -181,18 +198,22 @@ def _fit_all(t, f, todo: list, log: Path, count_only: bool, progress: bool, labe
     return [r for r in rows if r["name"] in wanted]
 
 
-def log_name(degree: int, reactive: int, size) -> str:
-    """The per-network log of one size (K = N keeps the name of the runs before ``--reactive``)."""
-    return f"search_n{degree}_{size}.jsonl" if reactive == degree else f"search_n{degree}_k{reactive}_{size}.jsonl"
+def log_name(degree: int, reactive: int, size, seeds: int = 1) -> str:
+    """The per-network log of one size (K = N and one seed keep the name of the runs before ``--reactive``)."""
+    stem = f"search_n{degree}_{size}" if reactive == degree else f"search_n{degree}_k{reactive}_{size}"
+    return f"{stem}.jsonl" if seeds == 1 else f"{stem}_s{seeds}.jsonl"
 
 
 def run(bound_path: str, degree: int, out_dir: str, sizes=SIZES, count_only: bool = False,
-        progress: bool = True, reactive: int | None = None) -> dict:
+        progress: bool = True, reactive: int | None = None, seeds: int = 1) -> dict:
     """Count, prune and (unless ``count_only``) fit the networks of ``reactive`` reactive elements (default
-    ``degree``, at least ``degree``); the summary of everything fitted so far in ``out_dir``."""
+    ``degree``, at least ``degree``), each with up to ``seeds`` seeds of the fit; the summary of everything fitted
+    so far in ``out_dir``."""
     k = degree if reactive is None else reactive
     if k < degree:
         raise ValueError(f"--reactive {k} is below the degree {degree}: such a network has a function of lower degree")
+    if seeds < 1:
+        raise ValueError(f"--seeds {seeds}: at least one")
     t0 = time.process_time()
     t, f, structure = _structure(bound_path, degree)
     counts, todo = plan(structure, degree, sizes, k)
@@ -200,11 +221,12 @@ def run(bound_path: str, degree: int, out_dir: str, sizes=SIZES, count_only: boo
     rows: list = []
     for size, row in counts.items():
         mine = _fit_all(t, f, [c for c in todo if len(c[1].split()) == int(size)],
-                        Path(out_dir) / log_name(degree, k, size), count_only, progress, f"n={degree}, k={k}, {size}")
+                        Path(out_dir) / log_name(degree, k, size, seeds), count_only, progress, f"n={degree}, k={k}, {size}",
+                        seeds, Path(out_dir) / log_name(degree, k, size) if seeds > 1 else None)
         rows += mine
         row.update({"fitted": len(mine), "matched": sum(r["matched"] for r in mine),
                     "complete": len(mine) == row["to fit"], "fit_cpu_s": round(sum(r.get("cpu_s", 0) for r in mine), 1)})
-    return {"degree": degree, "reactive": k, "bound": bound_path, "target": {"num": sorted(structure["num"]),
+    return {"degree": degree, "reactive": k, "seeds": seeds, "bound": bound_path, "target": {"num": sorted(structure["num"]),
             "den": sorted(structure["den"]), "complex": structure["complex"]},
             "by_size": counts, "matched": [r for r in rows if r["matched"]],
             "prune_cpu_s": round(prune_cpu, 1), "cpu_s_this_run": round(time.process_time() - t0, 1)}
@@ -238,6 +260,9 @@ def main(argv=None) -> int:
     p.add_argument("--degree", type=int, default=2, help="the optimum's degree (default 2)")
     p.add_argument("--reactive", type=int, default=None, metavar="K",
                    help="reactive elements per network, at least the degree (default: the degree)")
+    p.add_argument("--seeds", type=int, default=1, metavar="S",
+                   help="seeds 0..S-1 of the fit per network until one matches (default 1; S > 1 logs to *_sS.jsonl "
+                        "and skips seed 0 where the one-seed log has the network unmatched)")
     p.add_argument("--sizes", type=_sizes, default=SIZES, help="element counts, comma-separated (default 7,8)")
     p.add_argument("--out", default="results/smallest_search", help="directory of the per-network log")
     p.add_argument("--count", action="store_true", help="count and prune only, fit nothing")
@@ -248,7 +273,7 @@ def main(argv=None) -> int:
               "elements has a function of lower degree)", file=sys.stderr)
         return 2
     try:
-        result = run(a.bound, a.degree, a.out, a.sizes, a.count, reactive=a.reactive)
+        result = run(a.bound, a.degree, a.out, a.sizes, a.count, reactive=a.reactive, seeds=a.seeds)
     except (OSError, ValueError, KeyError, StopIteration) as exc:
         print(f"smallest_search: {a.bound}: {type(exc).__name__}: {str(exc) or 'no optimum of that degree'}", file=sys.stderr)
         return 2

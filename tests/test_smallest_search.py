@@ -263,6 +263,7 @@ def test_plan_takes_the_reactive_count_apart_from_the_degree():
     assert counts["5"]["networks"] == enumerated(3, 5)["networks"] != enumerated(2, 5)["networks"]
     assert todo and all(sum(e.kind != "R" for e in Netlist.parse(t).elements) == 3 for _, t in todo)
     assert log_name(2, 2, 7) == "search_n2_7.jsonl" and log_name(2, 3, 7) == "search_n2_k3_7.jsonl"
+    assert log_name(2, 3, 7, seeds=5) == "search_n2_k3_7_s5.jsonl"
 
 
 def test_the_cli_refuses_fewer_reactive_elements_than_the_degree(capsys):
@@ -271,3 +272,6 @@ def test_the_cli_refuses_fewer_reactive_elements_than_the_degree(capsys):
     assert main(["docs/data/atlas2/bound.json", "--degree", "3", "--reactive", "2", "--count"]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "--reactive 2" in err
+    assert main(["docs/data/atlas2/bound.json", "--degree", "2", "--seeds", "0", "--count"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "--seeds 0" in err
