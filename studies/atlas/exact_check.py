@@ -76,14 +76,19 @@ class ExactStore(JsonlStore):
     kind = ExactCheck
 
 
-def check(result: NetworkResult) -> ExactCheck:
-    """The exact RMS at ``result``'s values and the numpy path's largest relative difference from it."""
+def exact_rms_at(netlist: Netlist, values: dict, point) -> RMS | None:
+    """The exact RMS of ``netlist`` at ``values`` (SI) in ``point``'s loop (None where it is not stable)."""
     from formulations.h2.exact import exact_rms
 
+    ex = exact_rms(netlist, values, vehicle=point.vehicle, road=point.road)
+    return None if ex is None else RMS(ex["BA"], ex["SWS"], ex["DTL"])
+
+
+def check(result: NetworkResult) -> ExactCheck:
+    """The exact RMS at ``result``'s values and the numpy path's largest relative difference from it."""
     t0 = time.process_time()
     point = result.point
-    ex = exact_rms(Netlist.parse(result.netlist), result.values, vehicle=point.vehicle, road=point.road)
-    rms = None if ex is None else RMS(ex["BA"], ex["SWS"], ex["DTL"])
+    rms = exact_rms_at(Netlist.parse(result.netlist), result.values, point)
     if rms is None or result.rms is None:
         err = None if (rms is None) != (result.rms is None) else 0.0
     else:
@@ -111,23 +116,21 @@ def apply(result: NetworkResult, exact: ExactCheck | None) -> NetworkResult:
     feasibility in place of its own."""
     if exact is None:
         return result
+    if exact.repaired is None and (exact.agrees or (exact.rms is None and result.rms is None)):
+        return replace(result, exact_rel_error=exact.max_rel_error)
+    numeric = None if result.rms is None else result.rms.to_dict()
+    err = exact.max_rel_error if exact.max_rel_error is not None else math.inf
     if exact.repaired is not None:
         ev = _evaluation(result, exact.repaired["rms"])
         return replace(result, values=dict(exact.repaired["values"]), rms=exact.repaired["rms"], J=float(ev.f),
                        feasible=ev.feasible, violation=float(ev.violation), best_start=f"{result.best_start}+exact",
-                       exact_rel_error=exact.max_rel_error if exact.max_rel_error is not None else math.inf,
-                       numeric_rms=None if result.rms is None else result.rms.to_dict())
-    if exact.agrees or (exact.rms is None and result.rms is None):
-        return replace(result, exact_rel_error=exact.max_rel_error)
-    numeric = None if result.rms is None else result.rms.to_dict()
+                       exact_rel_error=err, numeric_rms=numeric)
     if exact.rms is None:
         return replace(result, feasible=False, J=None, violation=None, rms=None, exact_rel_error=math.inf,
                        numeric_rms=numeric, reduction=None)
     ev = _evaluation(result, exact.rms)
-    feasible = ev.feasible
-    return replace(result, feasible=feasible, J=float(ev.f), violation=float(ev.violation),
-                   rms=exact.rms, exact_rel_error=exact.max_rel_error if exact.max_rel_error is not None else math.inf,
-                   numeric_rms=numeric, reduction=result.reduction if feasible else None)
+    return replace(result, feasible=ev.feasible, J=float(ev.f), violation=float(ev.violation), rms=exact.rms,
+                   exact_rel_error=err, numeric_rms=numeric, reduction=result.reduction if ev.feasible else None)
 
 
-__all__ = ["EXACT_RTOL", "REPAIRED_EXPLORERS", "ExactCheck", "ExactStore", "apply", "check"]
+__all__ = ["EXACT_RTOL", "REPAIRED_EXPLORERS", "ExactCheck", "ExactStore", "apply", "check", "exact_rms_at"]

@@ -4,7 +4,7 @@ Where a resistor sits beside a capacitor far below the trusted band, the numpy p
 a few parts in 1e5 (:mod:`.exact_check`), and an optimiser on that path ends on an active constraint that
 exact arithmetic puts outside by as much: a record feasible by the numpy path, not by the exact check. The
 design is then lost although a feasible one lies a hair away. :func:`repair` runs SLSQP from the record's
-values on the exact RMS itself (:func:`formulations.h2.exact.exact_rms`, forward differences in the
+values on the exact RMS itself (:func:`.exact_check.exact_rms_at`, forward differences in the
 log10 variables), a margin inside the constraints, and keeps the end point only where exact arithmetic
 finds it feasible. Each exact evaluation costs 5-50 ms, a repair 7-80 of them.
 """
@@ -15,11 +15,12 @@ import math
 import numpy as np
 from scipy.optimize import minimize
 
-from formulations.h2.exact import exact_rms
 from formulations.h2.lyapunov import RMS
 from formulations.model.netlist import Netlist
 from formulations.operating_point import OperatingPoint
 from formulations.problems import table2 as t2
+
+from .exact_check import exact_rms_at
 
 #: margins inside the constraints (g <= -margin), tried in turn until the end point is exactly feasible
 MARGINS = (1e-9, 1e-7, 1e-5)
@@ -44,8 +45,7 @@ def repair(netlist: str, values: dict, point: OperatingPoint) -> tuple[dict, RMS
     def exact(x):
         key = tuple(np.asarray(x, float))
         if key not in cache:
-            ex = exact_rms(net, table2.values(np.asarray(x, float)), vehicle=point.vehicle, road=point.road)
-            rms = None if ex is None else RMS(ex["BA"], ex["SWS"], ex["DTL"])
+            rms = exact_rms_at(net, table2.values(np.asarray(x, float)), point)
             cache[key] = (rms, *((math.inf, np.full(2, math.inf)) if rms is None
                                  else table2.objective_and_constraints(rms)))
         return cache[key]

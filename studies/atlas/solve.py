@@ -295,15 +295,18 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
     best_J = [math.inf]
 
     def attempt(solver, prob, label, x, **extra):
+        """One local solve, appended to ``results`` and returned (None where the evaluator failed)."""
         try:
             results.append(get_solver(solver)(prob, x0=x, budget=max_iter, seed=seed, **{**options[solver], **extra}))
             labels.append(label)
             if results[-1].feasible:
                 best_J[0] = min(best_J[0], results[-1].f)
+            return results[-1]
         except np.linalg.LinAlgError as exc:
             # an evaluator bug at IPOPT's end point: kept with the start that reproduces it and
             # listed in atlas.md
             errors.append({"start": label, "x0": list(map(float, x)), "error": f"{type(exc).__name__}: {exc}"})
+            return None
 
     for label, x in labelled:
         # a sub-network's optimum is never dropped: it is what makes the optimum independent of the seed
@@ -342,20 +345,17 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
     def polish(i):
         """IPOPT from end point ``i`` on the accurate route (on the graph where it starts and ends in the band)."""
         label, x = f"{labels[i]}+polish", results[i].x
-        n_before = len(results)
-        accurate_route = True
         if robust is None and explorer != "ipopt" and explore is not problem and _trusted(table2, table2.values(x)):
             # in the trusted band the accurate route's numbers are the graph's own: polishing on the
             # graph saves building the accurate route, and a KKT point inside the band is one of both;
             # one that left the band is dropped (its evaluations stay counted) for the accurate polish
-            attempt("ipopt", explore, label, x)
-            accurate_route = len(results) == n_before or not _trusted(table2, table2.values(results[-1].x))
-            if accurate_route and len(results) > n_before:
+            end = attempt("ipopt", explore, label, x)
+            if end is not None and _trusted(table2, table2.values(end.x)):
+                return end
+            if end is not None:
                 dropped.append(results.pop())
                 labels.pop()
-        if accurate_route:
-            attempt("ipopt", problem, label, x)
-        return results[-1] if len(results) > n_before else None
+        return attempt("ipopt", problem, label, x)
 
     if polished:
         seed_start = _settled(problem, results, lambda i: _rank(results[i], NEAR_FEASIBLE))
@@ -363,9 +363,7 @@ def solve_network(network: AtlasNetwork, point: OperatingPoint, starts: int = DE
         end = polish(seed_start)
         if nested and not seat.feasible and _short_of(end, seat):
             # the seat is a hair outside and its polish did not end feasible at its level
-            n_before = len(results)
-            attempt("slsqp", problem, f"{labels[seed_start]}+repair", seat.x, **REPAIR_OPTIONS)
-            end = results[-1] if len(results) > n_before else end
+            end = attempt("slsqp", problem, f"{labels[seed_start]}+repair", seat.x, **REPAIR_OPTIONS) or end
         if nested and (end is None or not end.feasible):
             # the near-feasible seat went to a point the numpy path finds outside and its polish stayed
             # outside: the best feasible end point, often another basin, is polished too
